@@ -1,0 +1,1 @@
+//! vtol-control: being built (see the crate table in README.md).

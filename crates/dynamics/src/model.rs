@@ -1,0 +1,204 @@
+//! Vehicle parameters, state and the right-hand side of eq. (1).
+
+use nalgebra::{Matrix3, RealField, Rotation3, Vector3};
+use vtol_so3::{all_finite, to_f64};
+
+use crate::error::DynamicsError;
+
+/// Mass `m` (kg), inertia `J` (kg·m², body frame) and gravity `g` (m/s²), validated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct VehicleParams<T: RealField + Copy> {
+    mass: T,
+    inertia: Matrix3<T>,
+    #[cfg_attr(feature = "serde", serde(skip))]
+    inertia_inv: Matrix3<T>,
+    gravity: T,
+}
+
+impl<T: RealField + Copy> VehicleParams<T> {
+    /// Checks `m > 0` finite, `J` finite, symmetric and positive definite, `g` finite.
+    pub fn new(mass: T, inertia: Matrix3<T>, gravity: T) -> Result<Self, DynamicsError> {
+        if !(mass.is_finite() && mass > T::zero()) {
+            return Err(DynamicsError::InvalidParameter {
+                field: "mass",
+                reason: "must be finite and > 0",
+                value: to_f64(mass),
+            });
+        }
+        if !all_finite(&inertia) {
+            return Err(DynamicsError::InvalidParameter {
+                field: "inertia",
+                reason: "entries must be finite",
+                value: f64::NAN,
+            });
+        }
+        let asym = (inertia - inertia.transpose()).amax();
+        let tol = inertia.amax() * nalgebra::convert::<f64, T>(1e-9);
+        if asym > tol {
+            return Err(DynamicsError::InvalidParameter {
+                field: "inertia",
+                reason: "must be symmetric (value: max |J − Jᵀ|)",
+                value: to_f64(asym),
+            });
+        }
+        // Positive definite ⇔ a Cholesky factorisation exists.
+        let Some(chol) = inertia.cholesky() else {
+            let min_eig = inertia.symmetric_eigenvalues().min();
+            return Err(DynamicsError::InvalidParameter {
+                field: "inertia",
+                reason: "must be positive definite (value: smallest eigenvalue)",
+                value: to_f64(min_eig),
+            });
+        };
+        if !gravity.is_finite() {
+            return Err(DynamicsError::InvalidParameter {
+                field: "gravity",
+                reason: "must be finite",
+                value: to_f64(gravity),
+            });
+        }
+        Ok(Self {
+            mass,
+            inertia,
+            inertia_inv: chol.inverse(),
+            gravity,
+        })
+    }
+
+    /// The paper's Section V vehicle: `m = 4.34 kg`, `J = diag(0.1, 0.2, 0.3) kg·m²`,
+    /// `g = 10 m/s²`.
+    pub fn paper() -> Self {
+        let c = |x: f64| nalgebra::convert::<f64, T>(x);
+        Self::new(
+            c(4.34),
+            Matrix3::from_diagonal(&Vector3::new(c(0.1), c(0.2), c(0.3))),
+            c(10.0),
+        )
+        .expect("the paper's parameters are valid")
+    }
+
+    /// Mass `m` (kg).
+    pub fn mass(&self) -> T {
+        self.mass
+    }
+    /// Inertia `J` (kg·m², body frame).
+    pub fn inertia(&self) -> &Matrix3<T> {
+        &self.inertia
+    }
+    /// `J⁻¹`, computed once at construction.
+    pub fn inertia_inv(&self) -> &Matrix3<T> {
+        &self.inertia_inv
+    }
+    /// Gravity `g` (m/s², along +e₃, i.e. down).
+    pub fn gravity(&self) -> T {
+        self.gravity
+    }
+
+    /// `ω̇ = J⁻¹ ((Jω)^∧ ω + τ)`, eq. (1b).
+    #[inline]
+    pub fn angular_acceleration(&self, omega: &Vector3<T>, torque: &Vector3<T>) -> Vector3<T> {
+        self.inertia_inv * ((self.inertia * omega).cross(omega) + torque)
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<'de, T> serde::Deserialize<'de> for VehicleParams<T>
+where
+    T: RealField + Copy + serde::Deserialize<'de>,
+{
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(serde::Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct Raw<T: RealField + Copy> {
+            mass: T,
+            inertia: Matrix3<T>,
+            gravity: T,
+        }
+        let raw = Raw::<T>::deserialize(d)?;
+        Self::new(raw.mass, raw.inertia, raw.gravity).map_err(serde::de::Error::custom)
+    }
+}
+
+/// The state `(p, v, R, ω)` of one vehicle: position (m) and velocity (m/s) in the
+/// inertial frame, attitude body→inertial, body angular velocity (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct VehicleState<T: RealField + Copy> {
+    /// `p`, m, inertial frame.
+    pub position: Vector3<T>,
+    /// `v = ṗ`, m/s, inertial frame.
+    pub velocity: Vector3<T>,
+    /// `R`, body → inertial.
+    pub attitude: Rotation3<T>,
+    /// `ω`, rad/s, body frame.
+    pub angular_velocity: Vector3<T>,
+}
+
+impl<T: RealField + Copy> VehicleState<T> {
+    /// At rest at `position` with attitude `attitude`.
+    pub fn at_rest(position: Vector3<T>, attitude: Rotation3<T>) -> Self {
+        Self {
+            position,
+            velocity: Vector3::zeros(),
+            attitude,
+            angular_velocity: Vector3::zeros(),
+        }
+    }
+
+    /// True when every component is finite.
+    pub fn is_finite(&self) -> bool {
+        all_finite(&self.position)
+            && all_finite(&self.velocity)
+            && all_finite(self.attitude.matrix())
+            && all_finite(&self.angular_velocity)
+    }
+}
+
+/// Control inputs: collective thrust `f` (N, along `−R e₃`) and body torque `τ` (N·m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Inputs<T: RealField + Copy> {
+    /// `f`, N.
+    pub thrust: T,
+    /// `τ`, N·m, body frame.
+    pub torque: Vector3<T>,
+}
+
+impl<T: RealField + Copy> Inputs<T> {
+    /// True when thrust and torque are finite.
+    pub fn is_finite(&self) -> bool {
+        self.thrust.is_finite() && all_finite(&self.torque)
+    }
+}
+
+/// The time derivative of a [`VehicleState`]: `ṗ`, `v̇`, the body rate `ω` (so that
+/// `Ṙ = R ω̂`) and `ω̇`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateDerivative<T: RealField + Copy> {
+    /// `ṗ = v`.
+    pub position_dot: Vector3<T>,
+    /// `v̇ = g e₃ − (f/m) R e₃`.
+    pub velocity_dot: Vector3<T>,
+    /// `ω` in `Ṙ = R ω̂`.
+    pub body_rate: Vector3<T>,
+    /// `ω̇ = J⁻¹((Jω)^∧ ω + τ)`.
+    pub angular_acceleration: Vector3<T>,
+}
+
+/// The right-hand side of eq. (1) / (25) for one vehicle.
+#[inline]
+pub fn rhs<T: RealField + Copy>(
+    params: &VehicleParams<T>,
+    state: &VehicleState<T>,
+    inputs: &Inputs<T>,
+) -> StateDerivative<T> {
+    let e3 = Vector3::z();
+    let b3 = state.attitude * e3;
+    StateDerivative {
+        position_dot: state.velocity,
+        velocity_dot: e3 * params.gravity - b3 * (inputs.thrust / params.mass),
+        body_rate: state.angular_velocity,
+        angular_acceleration: params.angular_acceleration(&state.angular_velocity, &inputs.torque),
+    }
+}

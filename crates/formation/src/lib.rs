@@ -1,0 +1,1 @@
+//! vtol-formation: being built (see the crate table in README.md).

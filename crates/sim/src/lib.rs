@@ -1,0 +1,1 @@
+//! vtol-sim: being built (see the crate table in README.md).

@@ -1,0 +1,47 @@
+//! The attitude error vector `e_E` (17) and error function Ψ (19) of Lemma 4.
+
+use nalgebra::{RealField, Rotation3, Vector3};
+
+use crate::error::So3Error;
+use crate::hat::vee_antisymmetric;
+use crate::scalar::{c, to_f64};
+
+/// `e_E` and Ψ for an error rotation `E = R_cᵀ R`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct AttitudeError<T: RealField + Copy> {
+    /// `e_E = (E − Eᵀ)^∨ / (2 (1 + tr E))`, eq. (17).
+    pub vector: Vector3<T>,
+    /// `Ψ = ln 2 − ½ ln(1 + tr E)`, eq. (19); zero at `E = I`, `→ ∞` as `tr E → −1`.
+    pub psi: T,
+    /// `tr E ∈ (−1, 3]`.
+    pub trace: T,
+}
+
+/// `e_E` (17) and Ψ (19) of `E`, defined on `D = {tr E > −1}` (Lemma 4).
+///
+/// Along `Ė = E ê_ω`, `Ψ̇ = e_Eᵀ e_ω` (the identity behind eq. (20)).
+/// Outside D (or for a non-finite E) this returns an error instead of inf/NaN.
+pub fn attitude_error<T: RealField + Copy>(e: &Rotation3<T>) -> Result<AttitudeError<T>, So3Error> {
+    let m = e.matrix();
+    let trace = m.trace();
+    if !trace.is_finite() {
+        return Err(So3Error::NonFinite {
+            what: "attitude error E",
+        });
+    }
+    let one_plus = T::one() + trace;
+    if !(one_plus > T::zero()) {
+        return Err(So3Error::OutsideDomain {
+            trace: to_f64(trace),
+        });
+    }
+    let vector = vee_antisymmetric(m) / (c::<T>(2.0) * one_plus);
+    let psi = c::<T>(2.0).ln() - c::<T>(0.5) * one_plus.ln();
+    if !(psi.is_finite() && vector.iter().all(|x| x.is_finite())) {
+        return Err(So3Error::OutsideDomain {
+            trace: to_f64(trace),
+        });
+    }
+    Ok(AttitudeError { vector, psi, trace })
+}

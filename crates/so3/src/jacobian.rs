@@ -1,0 +1,170 @@
+//! Jacobians of the exponential map and their inverses.
+//!
+//! Convention: `exp(u + δ) ≈ exp(u) exp(J_r(u) δ)` and `exp(u + δ) ≈ exp(J_l(u) δ) exp(u)`.
+//! Equivalently, along `R(t) = exp(u(t))` the body rate is `(Rᵀ Ṙ)^∨ = J_r(u) u̇`; Lie-group
+//! integrators (RKMK) invert this with `J_r⁻¹`, and the exact derivative of the virtual
+//! leader's attitude (27) chains them.
+//!
+//! With θ = ‖u‖: `J_r = I − B û + C û²`, `J_l = I + B û + C û²`,
+//! `J_r⁻¹ = I + ½ û + D û²`, `J_l⁻¹ = I − ½ û + D û²`, where
+//! `B = (1 − cos θ)/θ²`, `C = (θ − sin θ)/θ³`, `D = 1/θ² − cos(θ/2)/(2θ sin(θ/2))`.
+//! Each coefficient switches to its Taylor series below θ = 0.3, where the closed forms
+//! lose digits to cancellation; the series are truncated where the next term is below
+//! `f64` round-off at θ = 0.3. `J_r⁻¹` is singular at θ = 2π (outside the principal range).
+
+use nalgebra::{Matrix3, RealField, Vector3};
+
+use crate::hat::hat;
+use crate::scalar::c;
+
+/// Below this angle the coefficient series are used.
+const SERIES_ANGLE: f64 = 0.3;
+
+/// Horner evaluation of `Σ cₖ xᵏ`.
+fn poly<T: RealField + Copy>(x: T, coeffs: &[f64]) -> T {
+    coeffs
+        .iter()
+        .rev()
+        .fold(T::zero(), |acc, &k| acc * x + c(k))
+}
+
+/// `B(θ) = (1 − cos θ)/θ²`.
+fn coeff_b<T: RealField + Copy>(theta: T, theta2: T) -> T {
+    if theta < c(SERIES_ANGLE) {
+        poly(
+            theta2,
+            &[
+                1.0 / 2.0,
+                -1.0 / 24.0,
+                1.0 / 720.0,
+                -1.0 / 40320.0,
+                1.0 / 3628800.0,
+                -1.0 / 479001600.0,
+            ],
+        )
+    } else {
+        let half = theta / c(2.0);
+        let s = half.sin() / half;
+        c::<T>(0.5) * s * s
+    }
+}
+
+/// `C(θ) = (θ − sin θ)/θ³`.
+fn coeff_c<T: RealField + Copy>(theta: T, theta2: T) -> T {
+    if theta < c(SERIES_ANGLE) {
+        poly(
+            theta2,
+            &[
+                1.0 / 6.0,
+                -1.0 / 120.0,
+                1.0 / 5040.0,
+                -1.0 / 362880.0,
+                1.0 / 39916800.0,
+                -1.0 / 6227020800.0,
+            ],
+        )
+    } else {
+        (theta - theta.sin()) / (theta2 * theta)
+    }
+}
+
+/// `D(θ) = 1/θ² − cos(θ/2)/(2θ sin(θ/2))`.
+fn coeff_d<T: RealField + Copy>(theta: T, theta2: T) -> T {
+    if theta < c(SERIES_ANGLE) {
+        poly(
+            theta2,
+            &[
+                1.0 / 12.0,
+                1.0 / 720.0,
+                1.0 / 30240.0,
+                1.0 / 1209600.0,
+                1.0 / 47900160.0,
+            ],
+        )
+    } else {
+        let half = theta / c(2.0);
+        T::one() / theta2 - half.cos() / (c::<T>(2.0) * theta * half.sin())
+    }
+}
+
+/// `B'(θ)/θ`, for the time derivative of `J_r`.
+fn coeff_db<T: RealField + Copy>(theta: T, theta2: T) -> T {
+    if theta < c(SERIES_ANGLE) {
+        poly(
+            theta2,
+            &[
+                -1.0 / 12.0,
+                1.0 / 180.0,
+                -1.0 / 6720.0,
+                1.0 / 453600.0,
+                -1.0 / 47900160.0,
+            ],
+        )
+    } else {
+        theta.sin() / (theta2 * theta) - c::<T>(2.0) * (T::one() - theta.cos()) / (theta2 * theta2)
+    }
+}
+
+/// `C'(θ)/θ`, for the time derivative of `J_r`.
+fn coeff_dc<T: RealField + Copy>(theta: T, theta2: T) -> T {
+    if theta < c(SERIES_ANGLE) {
+        poly(
+            theta2,
+            &[
+                -1.0 / 60.0,
+                1.0 / 1260.0,
+                -1.0 / 60480.0,
+                1.0 / 4989600.0,
+                -1.0 / 622702080.0,
+            ],
+        )
+    } else {
+        (T::one() - theta.cos()) / (theta2 * theta2)
+            - c::<T>(3.0) * (theta - theta.sin()) / (theta2 * theta2 * theta)
+    }
+}
+
+/// Right Jacobian `J_r(u) = I − B û + C û²`.
+pub fn right_jacobian<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
+    let theta2 = u.norm_squared();
+    let theta = theta2.sqrt();
+    let w = hat(u);
+    Matrix3::identity() - w * coeff_b(theta, theta2) + w * w * coeff_c(theta, theta2)
+}
+
+/// Left Jacobian `J_l(u) = J_r(−u) = I + B û + C û²`.
+pub fn left_jacobian<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
+    right_jacobian(&-u)
+}
+
+/// Inverse right Jacobian `J_r⁻¹(u) = I + ½ û + D û²` (for ‖u‖ < 2π).
+pub fn right_jacobian_inv<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
+    let theta2 = u.norm_squared();
+    let theta = theta2.sqrt();
+    let w = hat(u);
+    Matrix3::identity() + w * c::<T>(0.5) + w * w * coeff_d(theta, theta2)
+}
+
+/// Inverse left Jacobian `J_l⁻¹(u) = J_r⁻¹(−u)`.
+pub fn left_jacobian_inv<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
+    right_jacobian_inv(&-u)
+}
+
+/// `d/dt J_r(u(t))` given `u` and `u̇`:
+/// `−(B'/θ)(u·u̇) û − B û̇ + (C'/θ)(u·u̇) û² + C (û̇ û + û û̇)`.
+///
+/// Used for second derivatives along exp-coordinates (e.g. the angular acceleration of
+/// the exact virtual-leader attitude). `d/dt J_r⁻¹ = −J_r⁻¹ (d/dt J_r) J_r⁻¹`.
+pub fn right_jacobian_derivative<T: RealField + Copy>(
+    u: &Vector3<T>,
+    u_dot: &Vector3<T>,
+) -> Matrix3<T> {
+    let theta2 = u.norm_squared();
+    let theta = theta2.sqrt();
+    let w = hat(u);
+    let wd = hat(u_dot);
+    let rate = u.dot(u_dot);
+    -w * (coeff_db(theta, theta2) * rate) - wd * coeff_b(theta, theta2)
+        + w * w * (coeff_dc(theta, theta2) * rate)
+        + (wd * w + w * wd) * coeff_c(theta, theta2)
+}

@@ -1,0 +1,26 @@
+//! Scalar helpers shared by the workspace: conversion to `f64` for error reports and
+//! finiteness checks.
+
+use nalgebra::{Dim, Matrix, RealField, Storage};
+
+/// Converts a scalar to `f64` for error messages and logs (NaN if it has no `f64` image).
+pub fn to_f64<T: RealField + Copy>(x: T) -> f64 {
+    x.to_subset().unwrap_or(f64::NAN)
+}
+
+/// True when every entry of a vector or matrix is finite (no NaN, no ±∞).
+pub fn all_finite<T, R, C, S>(m: &Matrix<T, R, C, S>) -> bool
+where
+    T: RealField + Copy,
+    R: Dim,
+    C: Dim,
+    S: Storage<T, R, C>,
+{
+    m.iter().all(|x| x.is_finite())
+}
+
+/// `T` from an `f64` constant (exact for the small constants used here).
+#[inline]
+pub(crate) fn c<T: RealField>(x: f64) -> T {
+    nalgebra::convert(x)
+}
