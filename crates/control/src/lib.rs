@@ -1,1 +1,32 @@
-//! vtol-control: being built (see the crate table in README.md).
+//! The coupled-attitude full-state tracking controller of Peng, Guo & Geng (2018),
+//! Section III: a virtual control `F` (11) sets the thrust `f = m‖F‖` (12) and the thrust
+//! axis of an intermediate attitude `R_c` (5)–(7), whose heading comes from the reference;
+//! the torque (16) makes `R` track `R_c`. `ω_c`, `ω̇_c` are computed in closed form (no
+//! finite differences), so one evaluation needs no torque and has no algebraic loop.
+//!
+//! Conventions as in `vtol-dynamics`: inertial z axis down, gravity `+g e3`, thrust along
+//! `−R e3`, body-frame `ω` and `τ`, SI units. Errata of the reading notes followed: 2 (hat
+//! of `e_ω` in (16)), 6 (`E = R_cᵀR` also for a set point), 7 (own gyroscopic term), 9
+//! (`‖F‖` guarded).
+//!
+//! `no_std`: disable the default `std` feature and enable `libm`.
+#![no_std]
+#![warn(missing_docs)]
+
+#[cfg(feature = "std")]
+extern crate std;
+
+mod controller;
+mod error;
+mod gains;
+pub mod intermediate;
+pub mod jet;
+mod reference;
+mod rotor;
+
+pub use controller::{ControlOutput, Controller, Diagnostics};
+pub use error::ControlError;
+pub use gains::Gains;
+pub use intermediate::{HEADING_FALLBACK_THRESHOLD, IntermediateAttitude};
+pub use jet::{Jet3, Normalized, ScalarJet};
+pub use reference::{SET_POINT_TILT_TOLERANCE, TrackingReference};

@@ -1,0 +1,55 @@
+//! One full control evaluation (thrust, `R_c`, closed-form `ω_c`, `ω̇_c`, torque, Lyapunov
+//! values) against one dynamics right-hand side (1), in the same run.
+
+use criterion::{Criterion, black_box, criterion_group, criterion_main};
+use nalgebra::Vector3;
+use vtol_control::{Controller, Gains, TrackingReference};
+use vtol_dynamics::{Inputs, LeaderInputs, VehicleParams, VehicleState, rhs};
+
+fn bench(c: &mut Criterion) {
+    let params = VehicleParams::<f64>::paper();
+    let controller = Controller::new(params, Gains::paper(), 43.3).expect("paper gains are valid");
+    let leader = VehicleState {
+        position: Vector3::new(1.0, -2.0, -10.0),
+        velocity: Vector3::new(0.45, 0.55, 0.5),
+        attitude: vtol_so3::from_euler(0.0, 0.0, core::f64::consts::FRAC_PI_3),
+        angular_velocity: Vector3::new(0.01, -0.02, 0.03),
+    };
+    let inputs = LeaderInputs {
+        thrust: 43.3,
+        thrust_dot: 0.0,
+        thrust_ddot: 0.0,
+        torque: Vector3::new(0.0, 0.0, 1e-4),
+    };
+    let reference = TrackingReference::from_leader(&params, &leader, &inputs);
+    let state = VehicleState {
+        position: Vector3::new(5.0, 3.0, -4.0),
+        velocity: Vector3::new(-1.0, 0.5, 0.2),
+        attitude: vtol_so3::from_euler(0.3, -0.2, 0.5),
+        angular_velocity: Vector3::new(0.1, 0.2, -0.3),
+    };
+    let mut group = c.benchmark_group("control");
+    group.bench_function("evaluate", |b| {
+        b.iter(|| controller.evaluate(black_box(&state), black_box(&reference)))
+    });
+    group.bench_function("from_leader", |b| {
+        b.iter(|| {
+            TrackingReference::from_leader(
+                black_box(&params),
+                black_box(&leader),
+                black_box(&inputs),
+            )
+        })
+    });
+    let u = Inputs {
+        thrust: 40.0,
+        torque: Vector3::new(0.1, -0.2, 0.05),
+    };
+    group.bench_function("dynamics_rhs", |b| {
+        b.iter(|| rhs(black_box(&params), black_box(&state), black_box(&u)))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,258 @@
+//! The coupled-attitude tracking law of Section III: thrust (11)–(12), intermediate attitude
+//! (5)–(7) and torque (16), with the Lyapunov values (14) and (19) as diagnostics.
+
+use nalgebra::{RealField, Rotation3, Vector3};
+use vtol_dynamics::{Inputs, VehicleParams, VehicleState};
+use vtol_so3::{all_finite, attitude_error, to_f64};
+
+use crate::error::ControlError;
+use crate::gains::Gains;
+use crate::intermediate::{IntermediateAttitude, min_norm};
+use crate::jet::Jet3;
+use crate::reference::TrackingReference;
+
+/// `E` counts as outside D when `1 + tr E ≤ √ε`: there `e_E` (17) and `Ψ` (19) are
+/// dominated by round-off (`tr E` of a rotation by π is `−1` only up to round-off).
+fn domain_margin<T: RealField + Copy>() -> T {
+    T::default_epsilon().sqrt()
+}
+
+/// Everything one evaluation computes besides the inputs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Diagnostics<T: RealField + Copy> {
+    /// `e_p = p − p_d`, m.
+    pub position_error: Vector3<T>,
+    /// `e_v = v − v_d`, m/s.
+    pub velocity_error: Vector3<T>,
+    /// The virtual control `F` (11), m/s².
+    pub virtual_control: Vector3<T>,
+    /// The intermediate attitude `R_c` (5)–(7).
+    pub intermediate_attitude: Rotation3<T>,
+    /// `ω_c = (R_cᵀ Ṙ_c)^∨`, rad/s.
+    pub omega_c: Vector3<T>,
+    /// `ω̇_c`, rad/s².
+    pub omega_c_dot: Vector3<T>,
+    /// `E = R_cᵀ R` (reading-note erratum 6: also for a set point).
+    pub attitude_error: Rotation3<T>,
+    /// `e_E` (17).
+    pub e_e: Vector3<T>,
+    /// `e_ω = ω − Eᵀ ω_c`, rad/s.
+    pub e_omega: Vector3<T>,
+    /// `V_p` (14).
+    pub v_p: T,
+    /// `V_R` (19).
+    pub v_r: T,
+    /// `Ψ = ln 2 − ½ ln(1 + tr E)` (19).
+    pub psi: T,
+    /// True when the Remark 4 fallback heading was blended in (see [`crate::intermediate`]).
+    pub heading_fallback: bool,
+}
+
+/// The result of one evaluation: the inputs `(f, τ)` of (12) and (16), the commanded
+/// thrust's rates `ḟ`, `f̈` (a parent publishes them to its children) and the diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ControlOutput<T: RealField + Copy> {
+    /// `f = m‖F‖` (12) and `τ` (16).
+    pub inputs: Inputs<T>,
+    /// `ḟ = m b3cᵀ Ḟ`, N/s.
+    pub thrust_dot: T,
+    /// `f̈ = m (ḃ3cᵀ Ḟ + b3cᵀ F̈)`, N/s².
+    pub thrust_ddot: T,
+    /// Intermediate quantities and Lyapunov values.
+    pub diagnostics: Diagnostics<T>,
+}
+
+/// The tracking controller of Theorem 1 for one vehicle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Controller<T: RealField + Copy> {
+    params: VehicleParams<T>,
+    gains: Gains<T>,
+    f_min: T,
+}
+
+impl<T: RealField + Copy> Controller<T> {
+    /// A controller for a vehicle `params` tracking a reference whose thrust stays above
+    /// `f_min` (Assumption 1). Refuses non-positive or non-finite gains and gains violating
+    /// Theorem 1's `f_min − m(k1 + k2) > 0`.
+    pub fn new(params: VehicleParams<T>, gains: Gains<T>, f_min: T) -> Result<Self, ControlError> {
+        gains.validate()?;
+        if !f_min.is_finite() {
+            return Err(ControlError::InvalidThrustBound {
+                value: to_f64(f_min),
+            });
+        }
+        let bound = params.mass() * (gains.k1 + gains.k2);
+        if f_min - bound <= T::zero() {
+            return Err(ControlError::ThrustCondition {
+                f_min: to_f64(f_min),
+                bound: to_f64(bound),
+            });
+        }
+        Ok(Self {
+            params,
+            gains,
+            f_min,
+        })
+    }
+
+    /// A controller for set points (Section III-C, Corollary 1): `f_min = m g`.
+    pub fn set_point(params: VehicleParams<T>, gains: Gains<T>) -> Result<Self, ControlError> {
+        Self::new(params, gains, params.mass() * params.gravity())
+    }
+
+    /// The vehicle parameters.
+    pub fn params(&self) -> &VehicleParams<T> {
+        &self.params
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &Gains<T> {
+        &self.gains
+    }
+
+    /// The thrust lower bound `f_min` of Assumption 1.
+    pub fn f_min(&self) -> T {
+        self.f_min
+    }
+
+    /// The virtual control `F = k1 σ(e_p) + k2 σ(e_v) + a_ff` (11), `σ(x) = x/√(1 + xᵀx)`,
+    /// for a vehicle at `position`, `velocity`: the thrust acceleration of (3) and (9).
+    pub fn virtual_control(
+        &self,
+        position: &Vector3<T>,
+        velocity: &Vector3<T>,
+        reference: &TrackingReference<T>,
+    ) -> Vector3<T> {
+        let sat = |x: Vector3<T>| x / (T::one() + x.norm_squared()).sqrt();
+        sat(position - reference.position) * self.gains.k1
+            + sat(velocity - reference.velocity) * self.gains.k2
+            + reference.feedforward
+    }
+
+    /// One evaluation of the law for `state` tracking `reference`.
+    ///
+    /// `e_p, e_v`; `F` (11); `f = m‖F‖` (12); `R_c` (5)–(7); `ω_c`, `ω̇_c` in closed form
+    /// along the true dynamics (`ė_v = a_ff − (f/m) R e3`,
+    /// `ë_v = ȧ_ff − (ḟ/m) R e3 − (f/m) R ω̂ e3`, with this evaluation's `f`, `ḟ`);
+    /// `E = R_cᵀR`, `e_E` (17), `Ψ`; `e_ω = ω − Eᵀω_c`; `τ` (16) with the hat of `e_ω`
+    /// (erratum 2) and the vehicle's own gyroscopic term (erratum 7); `V_p` (14), `V_R` (19).
+    pub fn evaluate(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+    ) -> Result<ControlOutput<T>, ControlError> {
+        if !state.is_finite() {
+            return Err(ControlError::NonFinite {
+                what: "vehicle state",
+            });
+        }
+        if !reference.is_finite() {
+            return Err(ControlError::NonFinite {
+                what: "tracking reference",
+            });
+        }
+        let one = T::one();
+        let half = nalgebra::convert::<f64, T>(0.5);
+        let m = self.params.mass();
+        let j = self.params.inertia();
+        let Gains {
+            k1,
+            k2,
+            alpha1,
+            alpha2,
+        } = self.gains;
+        let a_ff = reference.feedforward_jet();
+        let r = state.attitude.matrix();
+        let b3 = r.column(2).into_owned();
+        let omega = state.angular_velocity;
+
+        // (11), (12): F and f from the errors' values.
+        let e_p = state.position - reference.position;
+        let e_v = state.velocity - reference.velocity;
+        let f_vec = self.virtual_control(&state.position, &state.velocity, reference);
+        let f_norm = f_vec.norm();
+        if !f_norm.is_finite() || f_norm <= min_norm::<T>() {
+            return Err(ControlError::VanishingVirtualControl {
+                norm: to_f64(f_norm),
+            });
+        }
+        let thrust = m * f_norm;
+        // ė_v = a_ff − (f/m) R e3 along (1a), (2a).
+        let e_v_dot = a_ff.value - b3 * f_norm;
+        // Ḟ needs only ė_p = e_v and ė_v; then ḟ = m b3cᵀḞ gives ë_v.
+        let e_p_partial = Jet3::new(e_p, e_v, e_v_dot).saturate();
+        let f_dot = e_p_partial.dot * k1
+            + Jet3::new(e_v, e_v_dot, Vector3::zeros()).saturate().dot * k2
+            + a_ff.dot;
+        let b3c_value = f_vec / f_norm;
+        let f_norm_dot = b3c_value.dot(&f_dot);
+        let e_v_ddot = a_ff.dot - b3 * f_norm_dot - r * omega.cross(&Vector3::z()) * f_norm;
+        let f_jet = e_p_partial * k1 + Jet3::new(e_v, e_v_dot, e_v_ddot).saturate() * k2 + a_ff;
+        let normalized =
+            f_jet
+                .normalize(min_norm::<T>())
+                .ok_or(ControlError::VanishingVirtualControl {
+                    norm: to_f64(f_norm),
+                })?;
+
+        // (5)–(7) and the closed-form ω_c, ω̇_c.
+        let rc = IntermediateAttitude::new(normalized.unit, &reference.heading_jet(), &a_ff)?;
+
+        // E = R_cᵀ R, e_E (17), Ψ (19).
+        let e = rc.rotation.transpose() * state.attitude;
+        let trace = e.matrix().trace();
+        if trace <= domain_margin::<T>() - one {
+            return Err(ControlError::OutsideDomain {
+                trace: to_f64(trace),
+            });
+        }
+        let err = attitude_error(&e)?;
+        let et = e.transpose();
+        let et_omega_c = et * rc.omega_c;
+        let e_omega = omega - et_omega_c;
+        let j_omega = j * omega;
+        // (16).
+        let torque = -err.vector * alpha1
+            - e_omega * alpha2
+            - j_omega.cross(&omega)
+            - j * e_omega.cross(&et_omega_c)
+            + j * (et * rc.omega_c_dot);
+
+        let v_p = k1 * ((one + e_p.norm_squared()).sqrt() - one) + half * e_v.norm_squared();
+        let v_r = alpha1 * err.psi + half * e_omega.dot(&(j * e_omega));
+        let out = ControlOutput {
+            inputs: Inputs { thrust, torque },
+            thrust_dot: m * normalized.norm.dot,
+            thrust_ddot: m * normalized.norm.ddot,
+            diagnostics: Diagnostics {
+                position_error: e_p,
+                velocity_error: e_v,
+                virtual_control: f_vec,
+                intermediate_attitude: rc.rotation,
+                omega_c: rc.omega_c,
+                omega_c_dot: rc.omega_c_dot,
+                attitude_error: e,
+                e_e: err.vector,
+                e_omega,
+                v_p,
+                v_r,
+                psi: err.psi,
+                heading_fallback: rc.heading_fallback,
+            },
+        };
+        if !(out.inputs.is_finite()
+            && out.thrust_dot.is_finite()
+            && out.thrust_ddot.is_finite()
+            && all_finite(&out.diagnostics.omega_c_dot)
+            && v_r.is_finite()
+            && v_p.is_finite())
+        {
+            return Err(ControlError::NonFinite {
+                what: "control output (overflow)",
+            });
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,185 @@
+//! Second-order jets of vectors: a value with its first and second time derivatives, and
+//! the exact derivatives of the operations the intermediate attitude (5)–(7) and the
+//! virtual control (11) are built from (sum, scaling, cross product, normalisation,
+//! saturation `σ`). Used to get `ω_c`, `ω̇_c` in closed form (reading notes, "What the paper
+//! leaves open"); public so that other crates (the formation's virtual leader) can reuse it.
+
+use core::ops::{Add, Mul, Neg, Sub};
+
+use nalgebra::{RealField, Vector3};
+
+/// `(x, ẋ, ẍ)` of a time-dependent vector `x(t) ∈ ℝ³`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Jet3<T: RealField + Copy> {
+    /// `x`.
+    pub value: Vector3<T>,
+    /// `ẋ`.
+    pub dot: Vector3<T>,
+    /// `ẍ`.
+    pub ddot: Vector3<T>,
+}
+
+/// `(s, ṡ, s̈)` of a time-dependent scalar.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ScalarJet<T: RealField + Copy> {
+    /// `s`.
+    pub value: T,
+    /// `ṡ`.
+    pub dot: T,
+    /// `s̈`.
+    pub ddot: T,
+}
+
+/// A unit vector `n = x/‖x‖` with its derivatives and those of the norm `r = ‖x‖`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Normalized<T: RealField + Copy> {
+    /// `(n, ṅ, n̈)`.
+    pub unit: Jet3<T>,
+    /// `(r, ṙ, r̈)`.
+    pub norm: ScalarJet<T>,
+}
+
+impl<T: RealField + Copy> Jet3<T> {
+    /// A jet from its three parts.
+    #[inline]
+    pub fn new(value: Vector3<T>, dot: Vector3<T>, ddot: Vector3<T>) -> Self {
+        Self { value, dot, ddot }
+    }
+
+    /// A constant vector (zero derivatives).
+    #[inline]
+    pub fn constant(value: Vector3<T>) -> Self {
+        Self::new(value, Vector3::zeros(), Vector3::zeros())
+    }
+
+    /// True when every entry of the value and both derivatives is finite.
+    pub fn is_finite(&self) -> bool {
+        vtol_so3::all_finite(&self.value)
+            && vtol_so3::all_finite(&self.dot)
+            && vtol_so3::all_finite(&self.ddot)
+    }
+
+    /// `x × y` with `(x × y)˙ = ẋ × y + x × ẏ`, `(x × y)¨ = ẍ × y + 2 ẋ × ẏ + x × ÿ`.
+    #[inline]
+    pub fn cross(&self, other: &Self) -> Self {
+        let two = T::one() + T::one();
+        Self::new(
+            self.value.cross(&other.value),
+            self.dot.cross(&other.value) + self.value.cross(&other.dot),
+            self.ddot.cross(&other.value)
+                + self.dot.cross(&other.dot) * two
+                + self.value.cross(&other.ddot),
+        )
+    }
+
+    /// `xᵀy` with its first and second derivatives.
+    #[inline]
+    pub fn dot_product(&self, other: &Self) -> ScalarJet<T> {
+        let two = T::one() + T::one();
+        ScalarJet {
+            value: self.value.dot(&other.value),
+            dot: self.dot.dot(&other.value) + self.value.dot(&other.dot),
+            ddot: self.ddot.dot(&other.value)
+                + self.dot.dot(&other.dot) * two
+                + self.value.dot(&other.ddot),
+        }
+    }
+
+    /// `s x` for a scalar jet `s`: `(s x)˙ = ṡ x + s ẋ`, `(s x)¨ = s̈ x + 2 ṡ ẋ + s ẍ`.
+    #[inline]
+    pub fn scale(&self, s: &ScalarJet<T>) -> Self {
+        let two = T::one() + T::one();
+        Self::new(
+            self.value * s.value,
+            self.value * s.dot + self.dot * s.value,
+            self.value * s.ddot + self.dot * (s.dot * two) + self.ddot * s.value,
+        )
+    }
+
+    /// `n = x/‖x‖` (as in (5) and (6)) with `ṅ = (ẋ − n (nᵀẋ))/r` and
+    /// `n̈ = (ẍ − r̈ n − 2 ṙ ṅ)/r`, where `r = ‖x‖`, `ṙ = nᵀẋ`, `r̈ = ṅᵀẋ + nᵀẍ`
+    /// (from differentiating `x = r n` twice). `None` when `‖x‖ ≤ min_norm` (or not finite).
+    #[inline]
+    pub fn normalize(&self, min_norm: T) -> Option<Normalized<T>> {
+        let r = self.value.norm();
+        if !(r.is_finite() && r > min_norm && r > T::zero()) {
+            return None;
+        }
+        let two = T::one() + T::one();
+        let n = self.value / r;
+        let r_dot = n.dot(&self.dot);
+        let n_dot = (self.dot - n * r_dot) / r;
+        let r_ddot = n_dot.dot(&self.dot) + n.dot(&self.ddot);
+        let n_ddot = (self.ddot - n * r_ddot - n_dot * (r_dot * two)) / r;
+        Some(Normalized {
+            unit: Self::new(n, n_dot, n_ddot),
+            norm: ScalarJet {
+                value: r,
+                dot: r_dot,
+                ddot: r_ddot,
+            },
+        })
+    }
+
+    /// The saturation `σ(x) = x / √(1 + xᵀx)` of (11) and (13), with exact derivatives:
+    /// with `u = (1 + xᵀx)^(−1/2)`, `u̇ = −(xᵀẋ) u³`, `ü = −(ẋᵀẋ + xᵀẍ) u³ + 3 (xᵀẋ)² u⁵`
+    /// and `σ = u x`.
+    #[inline]
+    pub fn saturate(&self) -> Self {
+        let one = T::one();
+        let three = one + one + one;
+        let u = one / (one + self.value.norm_squared()).sqrt();
+        let u3 = u * u * u;
+        let xd = self.value.dot(&self.dot);
+        let u_dot = -xd * u3;
+        let u_ddot = -(self.dot.norm_squared() + self.value.dot(&self.ddot)) * u3
+            + three * xd * xd * u3 * u * u;
+        self.scale(&ScalarJet {
+            value: u,
+            dot: u_dot,
+            ddot: u_ddot,
+        })
+    }
+}
+
+impl<T: RealField + Copy> Add for Jet3<T> {
+    type Output = Self;
+    #[inline]
+    fn add(self, rhs: Self) -> Self {
+        Self::new(
+            self.value + rhs.value,
+            self.dot + rhs.dot,
+            self.ddot + rhs.ddot,
+        )
+    }
+}
+
+impl<T: RealField + Copy> Sub for Jet3<T> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, rhs: Self) -> Self {
+        Self::new(
+            self.value - rhs.value,
+            self.dot - rhs.dot,
+            self.ddot - rhs.ddot,
+        )
+    }
+}
+
+impl<T: RealField + Copy> Neg for Jet3<T> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Self::new(-self.value, -self.dot, -self.ddot)
+    }
+}
+
+impl<T: RealField + Copy> Mul<T> for Jet3<T> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, k: T) -> Self {
+        Self::new(self.value * k, self.dot * k, self.ddot * k)
+    }
+}

@@ -1,0 +1,56 @@
+//! `Controller::evaluate` (and `TrackingReference::from_leader`) allocate nothing.
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::Vector3;
+use vtol_control::{Controller, Gains, TrackingReference};
+use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn evaluate_does_not_allocate() {
+    let p = VehicleParams::<f64>::paper();
+    let c = Controller::new(p, Gains::paper(), 43.3).unwrap();
+    let leader = VehicleState::at_rest(Vector3::zeros(), vtol_so3::from_euler(0.0, 0.0, 1.0));
+    let inputs = LeaderInputs {
+        thrust: 43.3,
+        thrust_dot: 0.1,
+        thrust_ddot: 0.0,
+        torque: Vector3::new(1e-4, 0.0, 1e-4),
+    };
+    let mut s = VehicleState::at_rest(
+        Vector3::new(3.0, -4.0, 5.0),
+        vtol_so3::from_euler(0.3, 0.2, -0.5),
+    );
+    let mut acc = 0.0;
+    // Warm-up.
+    acc += c
+        .evaluate(&s, &TrackingReference::from_leader(&p, &leader, &inputs))
+        .unwrap()
+        .inputs
+        .thrust;
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for k in 0..1000 {
+        s.position.x = k as f64 * 0.01;
+        let r = TrackingReference::from_leader(&p, &leader, &inputs);
+        acc += c.evaluate(&s, &r).unwrap().inputs.thrust;
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(acc > 0.0);
+    assert_eq!(after - before, 0, "evaluate allocated");
+}
