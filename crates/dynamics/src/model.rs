@@ -202,3 +202,18 @@ pub fn rhs<T: RealField + Copy>(
         angular_acceleration: params.angular_acceleration(&state.angular_velocity, &inputs.torque),
     }
 }
+
+/// [`rhs`] with an external force `force` (N, inertial frame) on the centre of mass, e.g.
+/// wind or a contact: `v̇ = g e₃ − (f/m) R e₃ + force/m`. A disturbance torque can be
+/// added to `inputs.torque` directly.
+#[inline]
+pub fn rhs_with_force<T: RealField + Copy>(
+    params: &VehicleParams<T>,
+    state: &VehicleState<T>,
+    inputs: &Inputs<T>,
+    force: &Vector3<T>,
+) -> StateDerivative<T> {
+    let mut d = rhs(params, state, inputs);
+    d.velocity_dot += force / params.mass;
+    d
+}

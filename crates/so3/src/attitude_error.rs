@@ -4,7 +4,7 @@ use nalgebra::{RealField, Rotation3, Vector3};
 
 use crate::error::So3Error;
 use crate::hat::vee_antisymmetric;
-use crate::scalar::{c, to_f64};
+use crate::scalar::{all_finite, c, to_f64};
 
 /// `e_E` and Ψ for an error rotation `E = R_cᵀ R`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,17 +21,20 @@ pub struct AttitudeError<T: RealField + Copy> {
 /// `e_E` (17) and Ψ (19) of `E`, defined on `D = {tr E > −1}` (Lemma 4).
 ///
 /// Along `Ė = E ê_ω`, `Ψ̇ = e_Eᵀ e_ω` (the identity behind eq. (20)).
-/// Outside D (or for a non-finite E) this returns an error instead of inf/NaN.
+/// Outside D this returns [`So3Error::OutsideDomain`] (also when `1 + tr E` is so close
+/// to 0 that `e_E` overflows), and [`So3Error::NonFinite`] for a non-finite `E`: never
+/// inf/NaN. Near the boundary, `1 + tr E = 4 cos²(θ/2)` is read from the entries of `E`,
+/// so its relative accuracy is `~ε / (π − θ)²`.
 pub fn attitude_error<T: RealField + Copy>(e: &Rotation3<T>) -> Result<AttitudeError<T>, So3Error> {
     let m = e.matrix();
-    let trace = m.trace();
-    if !trace.is_finite() {
+    if !all_finite(m) {
         return Err(So3Error::NonFinite {
             what: "attitude error E",
         });
     }
+    let trace = m.trace();
     let one_plus = T::one() + trace;
-    if !(one_plus > T::zero()) {
+    if one_plus <= T::zero() {
         return Err(So3Error::OutsideDomain {
             trace: to_f64(trace),
         });

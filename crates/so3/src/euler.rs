@@ -22,33 +22,53 @@ pub fn from_euler<T: RealField + Copy>(phi: T, theta: T, psi: T) -> Rotation3<T>
     ))
 }
 
-/// Below this value of `cos θ` the attitude is treated as gimbal-locked.
-fn gimbal_tolerance<T: RealField + Copy>() -> T {
-    c(1e-9)
-}
-
-/// True when `|cos θ|` is so small that roll and yaw are not separable (θ = ±π/2).
-pub fn is_gimbal_lock<T: RealField + Copy>(r: &Rotation3<T>) -> bool {
-    let m = r.matrix();
-    (m[(0, 0)] * m[(0, 0)] + m[(1, 0)] * m[(1, 0)]).sqrt() < gimbal_tolerance()
-}
-
-/// `[φ, θ, ψ]` (rad) with `φ, ψ ∈ (−π, π]`, `θ ∈ [−π/2, π/2]`, the inverse of [`from_euler`].
+/// Below this value of `cos θ` the attitude is gimbal-locked: `4 ε` (ε the machine epsilon).
 ///
-/// At gimbal lock (θ = ±π/2, see [`is_gimbal_lock`]) only `ψ ∓ φ` is defined: this
-/// returns `φ = 0` and puts the whole rotation about the vertical into `ψ`.
+/// At the lock [`to_euler`] returns `φ ≈ 0`; for `cos θ = c > 0` that drops a rotation of
+/// size `~c |φ|`, so the lock must be numerically exact for `from_euler(to_euler(R)) = R` to
+/// hold to round-off: `4 ε` bounds the drop by `4π ε`. It still contains the matrices
+/// `from_euler(φ, ±π/2, ψ)`, whose `cos θ` rounds to ≤ 6.2e-17 (`f64`) / 4.4e-8 (`f32`).
+/// Just above it, roll and yaw are individually noisy (`~ε / cos θ`) but their composition
+/// stays exact.
+fn gimbal_tolerance<T: RealField + Copy>() -> T {
+    T::default_epsilon() * c(4.0)
+}
+
+/// `cos θ = ‖(R₁₁, R₂₁)‖` of the Z-Y-X angles of `m`.
+fn cos_pitch<T: RealField + Copy>(m: &Matrix3<T>) -> T {
+    m[(0, 0)].hypot(m[(1, 0)])
+}
+
+/// True at gimbal lock, `θ = ±π/2` to round-off (`cos θ < 4 ε`), where only `ψ ∓ φ` is
+/// defined and [`to_euler`] returns its canonical answer.
+pub fn is_gimbal_lock<T: RealField + Copy>(r: &Rotation3<T>) -> bool {
+    cos_pitch(r.matrix()) < gimbal_tolerance()
+}
+
+/// `[φ, θ, ψ]` (rad) with `φ, ψ ∈ [−π, π]`, `θ ∈ [−π/2, π/2]`, the inverse of
+/// [`from_euler`] (eq. (8)).
+///
+/// `θ = atan2(−R₃₁, ‖(R₁₁, R₂₁)‖)` and `ψ = atan2(R₂₁, R₁₁)`; then roll is read from
+/// `Rz(ψ)ᵀ R = Ry(θ) Rx(φ)`, whose second row is `(0, cos φ, −sin φ)`. Reading φ after
+/// removing ψ keeps `from_euler(to_euler(R)) = R` to round-off even next to the lock.
+///
+/// At gimbal lock (θ = ±π/2, see [`is_gimbal_lock`]) only `ψ ∓ φ` is defined: this puts
+/// the whole rotation about the vertical into `ψ = atan2(−R₁₂, R₂₂)`, and `φ` is zero up
+/// to round-off.
 pub fn to_euler<T: RealField + Copy>(r: &Rotation3<T>) -> Vector3<T> {
     let m = r.matrix();
-    let cos_theta = (m[(0, 0)] * m[(0, 0)] + m[(1, 0)] * m[(1, 0)]).sqrt();
+    let cos_theta = cos_pitch(m);
     let theta = (-m[(2, 0)]).atan2(cos_theta);
-    if cos_theta < gimbal_tolerance() {
-        // R₁₂ = ∓sin(ψ ∓ φ), R₂₂ = cos(ψ ∓ φ): with φ = 0, ψ = atan2(−R₁₂, R₂₂).
-        Vector3::new(T::zero(), theta, (-m[(0, 1)]).atan2(m[(1, 1)]))
+    let psi = if cos_theta < gimbal_tolerance() {
+        // R₁₂ = −sin(ψ ∓ φ), R₂₂ = cos(ψ ∓ φ) at θ = ±π/2: take φ = 0.
+        (-m[(0, 1)]).atan2(m[(1, 1)])
     } else {
-        Vector3::new(
-            m[(2, 1)].atan2(m[(2, 2)]),
-            theta,
-            m[(1, 0)].atan2(m[(0, 0)]),
-        )
-    }
+        m[(1, 0)].atan2(m[(0, 0)])
+    };
+    let (sp, cp) = psi.sin_cos();
+    // Second row of Rz(ψ)ᵀ R: (−sin ψ) R₁ⱼ + (cos ψ) R₂ⱼ, for j = 2, 3.
+    let m22 = cp * m[(1, 1)] - sp * m[(0, 1)];
+    let m23 = cp * m[(1, 2)] - sp * m[(0, 2)];
+    let phi = (-m23).atan2(m22);
+    Vector3::new(phi, theta, psi)
 }

@@ -9,8 +9,11 @@
 //! `J_r⁻¹ = I + ½ û + D û²`, `J_l⁻¹ = I − ½ û + D û²`, where
 //! `B = (1 − cos θ)/θ²`, `C = (θ − sin θ)/θ³`, `D = 1/θ² − cos(θ/2)/(2θ sin(θ/2))`.
 //! Each coefficient switches to its Taylor series below θ = 0.3, where the closed forms
-//! lose digits to cancellation; the series are truncated where the next term is below
-//! `f64` round-off at θ = 0.3. `J_r⁻¹` is singular at θ = 2π (outside the principal range).
+//! lose digits to cancellation (`C`, `D` and the derivative coefficients cancel like
+//! `1/θ²`, ~1e-14 relative at 0.3); every series is truncated where the first omitted term
+//! is below `f64` round-off (1.1e-16 relative) at θ = 0.3. These coefficients multiply
+//! `û²` (size θ²), so the matrices are accurate to a few ulps throughout.
+//! `J_r⁻¹` is singular at θ = 2π (outside the principal range of [`crate::log`]).
 
 use nalgebra::{Matrix3, RealField, Vector3};
 
@@ -79,6 +82,7 @@ fn coeff_d<T: RealField + Copy>(theta: T, theta2: T) -> T {
                 1.0 / 30240.0,
                 1.0 / 1209600.0,
                 1.0 / 47900160.0,
+                691.0 / 1307674368000.0,
             ],
         )
     } else {
@@ -98,6 +102,7 @@ fn coeff_db<T: RealField + Copy>(theta: T, theta2: T) -> T {
                 -1.0 / 6720.0,
                 1.0 / 453600.0,
                 -1.0 / 47900160.0,
+                1.0 / 7264857600.0,
             ],
         )
     } else {
@@ -116,6 +121,7 @@ fn coeff_dc<T: RealField + Copy>(theta: T, theta2: T) -> T {
                 -1.0 / 60480.0,
                 1.0 / 4989600.0,
                 -1.0 / 622702080.0,
+                1.0 / 108972864000.0,
             ],
         )
     } else {

@@ -9,6 +9,25 @@
 //! principal inverse; Euler angles are Z-Y-X as in eq. (8).
 //!
 //! `no_std`: disable the default `std` feature and enable `libm` for targets without std.
+//! The `serde` feature derives `Serialize`/`Deserialize` for [`AttitudeError`].
+//!
+//! ```
+//! use vtol_so3::{Rotation3, Vector3, distance, exp, geodesic, log};
+//!
+//! // A rotation by 0.9 rad about a unit axis, and back to its rotation vector.
+//! let omega = Vector3::new(0.3, -0.4, 0.0) * (0.9 / 0.5);
+//! let r = exp(&omega);
+//! assert!((log(&r) - omega).norm() < 1e-14);
+//!
+//! // log stays accurate next to π, where the naive acos-based formula loses digits.
+//! let near_pi = Vector3::new(0.0, 0.6, 0.8) * (std::f64::consts::PI - 1e-7);
+//! assert!((log(&exp(&near_pi)) - near_pi).norm() < 1e-12);
+//!
+//! // Eq. (27)'s step: 30 % of the way along the geodesic from `a` to `b`.
+//! let a = Rotation3::<f64>::identity();
+//! let g = geodesic(&a, &r, 0.3);
+//! assert!((distance(&a, &g) - 0.3 * distance(&a, &r)).abs() < 1e-14);
+//! ```
 #![no_std]
 #![warn(missing_docs)]
 

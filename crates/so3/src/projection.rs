@@ -15,6 +15,10 @@ pub fn nearest_rotation<T: RealField + Copy>(m: &Matrix3<T>) -> Result<Rotation3
     if !all_finite(m) {
         return Err(So3Error::NonFinite { what: "matrix" });
     }
+    // The polar factor is scale invariant: normalise so that forming MᵀM inside the 3×3
+    // SVD can neither overflow nor underflow.
+    let scale = m.amax();
+    let m = if scale > T::zero() { m / scale } else { *m };
     let svd = m
         .try_svd(true, true, T::default_epsilon(), 200)
         .ok_or(So3Error::SvdFailed)?;
@@ -30,7 +34,11 @@ pub fn nearest_rotation<T: RealField + Copy>(m: &Matrix3<T>) -> Result<Rotation3
 }
 
 /// Checks that `m` is a rotation: finite, `max |mᵀm − I| ≤ tolerance`, `det m > 0`.
-/// Returns it unchanged (not re-projected) as a [`Rotation3`].
+/// Returns it unchanged (not re-projected) as a [`Rotation3`]; use [`nearest_rotation`] to
+/// project a matrix that is only approximately orthonormal.
+///
+/// Errors, in this order: [`So3Error::NonFinite`] (entries, then a non-finite `tolerance`),
+/// [`So3Error::NotOrthonormal`], [`So3Error::Reflection`].
 pub fn rotation_from_matrix<T: RealField + Copy>(
     m: &Matrix3<T>,
     tolerance: T,
@@ -38,8 +46,11 @@ pub fn rotation_from_matrix<T: RealField + Copy>(
     if !all_finite(m) {
         return Err(So3Error::NonFinite { what: "matrix" });
     }
+    if !tolerance.is_finite() {
+        return Err(So3Error::NonFinite { what: "tolerance" });
+    }
     let deviation = (m.transpose() * m - Matrix3::identity()).amax();
-    if !(deviation <= tolerance) {
+    if !deviation.is_finite() || deviation > tolerance {
         return Err(So3Error::NotOrthonormal {
             deviation: to_f64(deviation),
             tolerance: to_f64(tolerance),

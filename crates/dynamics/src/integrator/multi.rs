@@ -1,0 +1,145 @@
+//! Stepping many coupled vehicles at once (a formation): at every stage, the inputs of all
+//! vehicles are computed from all stage states, so followers see their parents' stage
+//! states exactly as a single big ODE would.
+
+use alloc::vec;
+use alloc::vec::Vec;
+use core::convert::Infallible;
+
+use nalgebra::{RealField, Rotation3, Vector3};
+
+use super::{
+    Method, Tangent, apply, check_dt, check_inputs, check_state, check_t, combine, run_stages,
+};
+use crate::error::{DynamicsError, StepError};
+use crate::model::{Inputs, VehicleParams, VehicleState};
+
+/// A fixed-step integrator for `n` coupled vehicles whose buffers are allocated once, in
+/// [`MultiStepper::new`]; stepping does not allocate.
+#[derive(Debug, Clone)]
+pub struct MultiStepper<T: RealField + Copy> {
+    ks: Vec<[Tangent<T>; 4]>,
+    stage: Vec<VehicleState<T>>,
+    inputs: Vec<Inputs<T>>,
+}
+
+impl<T: RealField + Copy> MultiStepper<T> {
+    /// A stepper for `n` vehicles.
+    pub fn new(n: usize) -> Self {
+        let rest = VehicleState::at_rest(Vector3::zeros(), Rotation3::identity());
+        let zero = Inputs {
+            thrust: T::zero(),
+            torque: Vector3::zeros(),
+        };
+        Self {
+            ks: vec![[Tangent::zeros(); 4]; n],
+            stage: vec![rest; n],
+            inputs: vec![zero; n],
+        }
+    }
+
+    /// The number of vehicles `n`.
+    pub fn len(&self) -> usize {
+        self.stage.len()
+    }
+
+    /// True when built for zero vehicles.
+    pub fn is_empty(&self) -> bool {
+        self.stage.is_empty()
+    }
+
+    fn check_len(&self, what: &'static str, found: usize) -> Result<(), DynamicsError> {
+        if found == self.len() {
+            Ok(())
+        } else {
+            Err(DynamicsError::LengthMismatch {
+                what,
+                expected: self.len(),
+                found,
+            })
+        }
+    }
+
+    /// Advances all `states` from `t` to `t + dt` with `method`. At every stage,
+    /// `inputs(t_stage, stage_states, out)` must write every vehicle's inputs into `out`
+    /// (which holds the previous stage's values). On error `states` is left unchanged.
+    ///
+    /// Errors: slice lengths ≠ `n`, `dt ≤ 0` or non-finite, non-finite `t`, states or
+    /// inputs (naming the vehicle), and the input function's own errors.
+    pub fn step<E, C>(
+        &mut self,
+        method: Method,
+        params: &[VehicleParams<T>],
+        states: &mut [VehicleState<T>],
+        t: T,
+        dt: T,
+        mut inputs: C,
+    ) -> Result<(), StepError<E>>
+    where
+        C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
+    {
+        self.check_len("params", params.len())?;
+        self.check_len("states", states.len())?;
+        check_dt(dt)?;
+        check_t(t)?;
+        for (vehicle, s) in states.iter().enumerate() {
+            check_state(s).map_err(|what| DynamicsError::VehicleNonFinite { vehicle, what })?;
+        }
+        let tab = method.tableau();
+        run_stages(
+            tab,
+            params,
+            states,
+            t,
+            dt,
+            &mut self.ks,
+            &mut self.stage,
+            &mut self.inputs,
+            &mut inputs,
+        )?;
+        // Final combination into the stage buffer; commit only if every vehicle is finite.
+        for (vehicle, ((st, x0), ki)) in self
+            .stage
+            .iter_mut()
+            .zip(states.iter())
+            .zip(&self.ks)
+            .enumerate()
+        {
+            *st = apply(x0, &combine(&tab.b, ki, tab.stages, dt));
+            check_state(st).map_err(|_| DynamicsError::VehicleNonFinite {
+                vehicle,
+                what: super::STATE_AFTER_STEP,
+            })?;
+        }
+        states.copy_from_slice(&self.stage);
+        Ok(())
+    }
+
+    /// Advances all `states` by `dt` with `inputs[i]` held constant for vehicle `i`
+    /// (zero-order hold).
+    pub fn step_zoh(
+        &mut self,
+        method: Method,
+        params: &[VehicleParams<T>],
+        states: &mut [VehicleState<T>],
+        dt: T,
+        inputs: &[Inputs<T>],
+    ) -> Result<(), DynamicsError> {
+        self.check_len("inputs", inputs.len())?;
+        for (vehicle, u) in inputs.iter().enumerate() {
+            check_inputs(u).map_err(|what| DynamicsError::VehicleNonFinite { vehicle, what })?;
+        }
+        self.step(
+            method,
+            params,
+            states,
+            T::zero(),
+            dt,
+            |_, _, out: &mut [Inputs<T>]| {
+                out.copy_from_slice(inputs);
+                Ok::<_, Infallible>(())
+            },
+        )
+        .map_err(DynamicsError::from)
+    }
+}

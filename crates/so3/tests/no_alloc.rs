@@ -1,0 +1,57 @@
+//! The per-step operations of `vtol-so3` never allocate: counted with a wrapping global
+//! allocator. One test function only, so that no parallel test disturbs the count.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::{Matrix3, Vector3};
+use vtol_so3::*;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn step(k: usize) -> f64 {
+    let t = k as f64 * 1e-3;
+    let w = Vector3::new(0.3 + t, -1.2, 2.9 - t);
+    let r = exp(&w);
+    let l = log(&r);
+    let g = geodesic(&r, &exp(&(w * -0.5)), 0.3);
+    let jr =
+        right_jacobian(&l) * right_jacobian_inv(&l) + left_jacobian(&l) * left_jacobian_inv(&l);
+    let jd = right_jacobian_derivative(&l, &w);
+    let e = to_euler(&g);
+    let f = from_euler(e.x, e.y, e.z);
+    let p = nearest_rotation(&(f.matrix() + Matrix3::identity() * 1e-6)).map_or(0.0, |p| p[(0, 0)]);
+    let c = rotation_from_matrix(r.matrix(), 1e-12).map_or(0.0, |c| c[(1, 1)]);
+    let a = attitude_error(&(r.transpose() * g)).map_or(0.0, |a| a.psi);
+    angle(&g) + distance(&r, &g) + jr.trace() + jd.trace() + p + c + a + vee(&hat(&w)).x
+}
+
+#[test]
+fn per_step_operations_do_not_allocate() {
+    let mut acc = 0.0;
+    for k in 0..10 {
+        acc += step(k); // warm-up
+    }
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for k in 0..1000 {
+        acc += step(k);
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(acc.is_finite());
+    assert_eq!(after - before, 0, "allocations during 1000 steps");
+}
