@@ -1,1 +1,25 @@
-//! vtol-formation: being built (see the crate table in README.md).
+//! Leader-follower formation tracking of under-actuated VTOL UAVs over a directed acyclic
+//! graph (Peng, Guo & Geng 2018, Section IV): the graph and its hierarchy (Assumption 2),
+//! the weights `λ` (28) and `γ` (30), the messages parents publish, the geodesic virtual
+//! leader (26)–(32) and Algorithm 1.
+//!
+//! Conventions as in `vtol-dynamics`: inertial z down, gravity `+g e₃`, thrust along
+//! `−R e₃`, body-frame `ω` and `τ`, SI units.
+#![warn(missing_docs)]
+
+pub mod formation;
+pub mod graph;
+pub mod message;
+pub mod virtual_leader;
+pub mod weights;
+
+pub use formation::{
+    ControlMode, Formation, FormationConfig, FormationError, IdealLink, Link, hover_leader,
+};
+pub use graph::{Edge, Graph, GraphError, layered};
+pub use message::Message;
+pub use virtual_leader::{KinematicsMode, VirtualLeader, VirtualLeaderError, virtual_leader};
+pub use weights::{
+    DEFAULT_LAMBDA, EdgeWeights, LambdaConfig, LambdaOverride, WeightError, gamma_row,
+    gamma_weights, lambda_weights,
+};

@@ -1,0 +1,45 @@
+//! What a parent publishes to its children each evaluation (Algorithm 1, step 2).
+//!
+//! The virtual leader of eqs. (26)–(32) needs the parents' states, their leader
+//! estimates (through the offsets, erratum 8), and for the derivatives of the
+//! feed-forward `Σ γ_ij (f_j/m) R_j e₃` and of `b1d = R_vt e₁` also `f_j, ḟ_j, f̈_j, τ_j`
+//! (reading notes, "What the paper leaves open"). One serde type so it maps onto a real
+//! inter-vehicle link.
+
+use nalgebra::{RealField, Vector3};
+use serde::{Deserialize, Serialize};
+use vtol_dynamics::VehicleState;
+
+/// The message a node `j` publishes to its children.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(bound(
+    serialize = "T: RealField + Copy + Serialize",
+    deserialize = "T: RealField + Copy + Deserialize<'de>"
+))]
+pub struct Message<T: RealField + Copy> {
+    /// `(p_j, v_j, R_j, ω_j)`.
+    pub state: VehicleState<T>,
+    /// The sender's formation offset `d_j0` (zero for the leader), so that the child uses
+    /// the sender's leader estimate `p_j − d_j0` in `p_vt` (erratum 8).
+    pub offset: Vector3<T>,
+    /// `f_j`, N.
+    pub thrust: T,
+    /// `ḟ_j`, N/s.
+    pub thrust_dot: T,
+    /// `f̈_j`, N/s².
+    pub thrust_ddot: T,
+    /// `τ_j`, N·m, body frame (gives `ω̇_j = J⁻¹((Jω_j)^∧ω_j + τ_j)`).
+    pub torque: Vector3<T>,
+}
+
+impl<T: RealField + Copy> Message<T> {
+    /// True when every field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.state.is_finite()
+            && vtol_so3::all_finite(&self.offset)
+            && self.thrust.is_finite()
+            && self.thrust_dot.is_finite()
+            && self.thrust_ddot.is_finite()
+            && vtol_so3::all_finite(&self.torque)
+    }
+}

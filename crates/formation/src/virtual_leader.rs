@@ -1,0 +1,294 @@
+//! The virtual leader of follower `i` (eqs. (26)–(32)), built from its parents' messages.
+//!
+//! - Attitude: the iterated geodesic combination (27), `R ← R exp(λ_ij log(Rᵀ R_j))` over
+//!   the parents in ascending order. The smallest-index parent has `λ = 1` (28), so the
+//!   iteration starts exactly at that parent.
+//! - Position and velocity (32) with erratum 8: `p_vt = Σ γ_ij (p_j − d_j0)`,
+//!   `v_vt = Σ γ_ij v_j`, `γ` from (30).
+//! - Feed-forward `a_ff = Σ γ_ij (f_j/m) R_j e₃` (33) with its first two time derivatives,
+//!   from each parent's `f, ḟ, f̈, ω_j` and `ω̇_j = J⁻¹((Jω_j)^∧ω_j + τ_j)` (the fleet
+//!   shares `m` and `J`, Section V).
+//! - Heading `b1d = R_vt e₁` (Algorithm 1, step 5) with `ḃ1d`, `b̈1d` from the virtual
+//!   leader's body rate and its derivative, which [`KinematicsMode`] selects.
+
+use nalgebra::{RealField, Rotation3, Vector3};
+use serde::{Deserialize, Serialize};
+use vtol_control::TrackingReference;
+use vtol_dynamics::VehicleParams;
+use vtol_so3::{exp, geodesic, log, right_jacobian, right_jacobian_derivative, right_jacobian_inv};
+
+use crate::message::Message;
+
+/// How the virtual leader's body rate `ω_vt` and its derivative are obtained (erratum 4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum KinematicsMode {
+    /// The paper's choice: `ω_vt = Σ γ_ij ω_j` (30) and `ω̇_vt = Σ γ_ij ω̇_j` (26). Exact
+    /// when all parents share one attitude (Lemma 5), an approximation of the true rate of
+    /// (27) during transients.
+    #[default]
+    Paper,
+    /// The true first and second time derivatives of (27), propagated through every
+    /// geodesic step with the exp/log Jacobians.
+    Exact,
+}
+
+/// Why a virtual leader could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum VirtualLeaderError {
+    /// No parents: `N_i = ∅`.
+    #[error("the virtual leader needs at least one parent")]
+    NoParents,
+    /// The slices of parents, `λ` and `γ` differ in length.
+    #[error("{parents} parents but {lambda} λ and {gamma} γ")]
+    LengthMismatch {
+        /// Number of parent messages.
+        parents: usize,
+        /// Number of `λ`.
+        lambda: usize,
+        /// Number of `γ`.
+        gamma: usize,
+    },
+    /// The first parent's `λ` is not 1 (eq. (28)).
+    #[error("λ of the first parent must be 1 (eq. (28)), got {value}")]
+    FirstLambda {
+        /// The value given.
+        value: f64,
+    },
+    /// A parent's message holds NaN or ±∞.
+    #[error("message of parent #{index} (in ascending parent order) is not finite")]
+    NonFiniteMessage {
+        /// The parent's position in the parent list.
+        index: usize,
+    },
+    /// The result is not finite (e.g. `λ` or `γ` not finite).
+    #[error("virtual leader is not finite")]
+    NonFinite,
+}
+
+/// The virtual leader `vt_i` of one follower (eqs. (26)–(32)): what its tracking
+/// reference is built from, kept for logging.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(bound(
+    serialize = "T: RealField + Copy + Serialize",
+    deserialize = "T: RealField + Copy + Deserialize<'de>"
+))]
+pub struct VirtualLeader<T: RealField + Copy> {
+    /// `R_vt` from the geodesic iteration (27).
+    pub attitude: Rotation3<T>,
+    /// `ω_vt` (body frame of `R_vt`): (30) in `Paper` mode, the true rate of (27) in
+    /// `Exact` mode.
+    pub angular_velocity: Vector3<T>,
+    /// `ω̇_vt`: `Σ γ_ij ω̇_j` in `Paper` mode, the true one in `Exact` mode.
+    pub angular_acceleration: Vector3<T>,
+    /// `τ_vt = Σ γ_ij τ_j` (31), for logging.
+    pub torque: Vector3<T>,
+    /// The virtual leader's position, the parents' leader estimate
+    /// `p_vt = Σ γ_ij (p_j − d_j0)` (32) with erratum 8.
+    pub position: Vector3<T>,
+    /// `v_vt = Σ γ_ij v_j` (32).
+    pub velocity: Vector3<T>,
+    /// `a_ff = Σ γ_ij (f_j/m) R_j e₃` (32), (33), m/s²; `v̇_vt = g e₃ − a_ff`.
+    pub feedforward: Vector3<T>,
+    /// `ȧ_ff`.
+    pub feedforward_dot: Vector3<T>,
+    /// `ä_ff`.
+    pub feedforward_ddot: Vector3<T>,
+}
+
+impl<T: RealField + Copy> VirtualLeader<T> {
+    /// The tracking reference of a follower with offset `d_i0`: the law's position error
+    /// `e_p = p_i − reference.position` is then `p_i − d_i0 − p_vt` (Algorithm 1, step 3),
+    /// with `v_vt`, the feed-forward of (33) and `b1d = R_vt e₁` (step 5) with derivatives.
+    pub fn reference(&self, offset: &Vector3<T>) -> TrackingReference<T> {
+        let [heading, heading_dot, heading_ddot] = self.heading();
+        TrackingReference {
+            position: self.position + offset,
+            velocity: self.velocity,
+            feedforward: self.feedforward,
+            feedforward_dot: self.feedforward_dot,
+            feedforward_ddot: self.feedforward_ddot,
+            heading,
+            heading_dot,
+            heading_ddot,
+        }
+    }
+
+    /// `b1d = R_vt e₁` (Algorithm 1, step 5) and its first two time derivatives:
+    /// `ḃ1d = R_vt (ω_vt × e₁)`, `b̈1d = R_vt (ω_vt × (ω_vt × e₁) + ω̇_vt × e₁)`.
+    pub fn heading(&self) -> [Vector3<T>; 3] {
+        let e1 = Vector3::x();
+        let w = self.angular_velocity;
+        let we1 = w.cross(&e1);
+        [
+            self.attitude * e1,
+            self.attitude * we1,
+            self.attitude * (w.cross(&we1) + self.angular_acceleration.cross(&e1)),
+        ]
+    }
+}
+
+/// A rotation with its body rate and the rate's derivative: `Ṙ = R ŵ`.
+#[derive(Debug, Clone, Copy)]
+struct AttitudeJet<T: RealField + Copy> {
+    r: Rotation3<T>,
+    w: Vector3<T>,
+    w_dot: Vector3<T>,
+}
+
+impl<T: RealField + Copy> AttitudeJet<T> {
+    /// `Rᵀ`: `d/dt Rᵀ = −ŵ Rᵀ = Rᵀ (−R w)^∧`, so the body rate is `−R w` and its
+    /// derivative `−R ẇ` (the `Ṙ w = R ŵ w` term vanishes).
+    fn transpose(&self) -> Self {
+        Self {
+            r: self.r.transpose(),
+            w: -(self.r * self.w),
+            w_dot: -(self.r * self.w_dot),
+        }
+    }
+
+    /// `A B`: body rate `Bᵀa + b`, derivative `Bᵀȧ − b̂ Bᵀa + ḃ` (product rule with
+    /// `d/dt Bᵀ = −b̂ Bᵀ`).
+    fn compose(&self, b: &Self) -> Self {
+        let bt = b.r.transpose();
+        let bta = bt * self.w;
+        Self {
+            r: self.r * b.r,
+            w: bta + b.w,
+            w_dot: bt * self.w_dot - b.w.cross(&bta) + b.w_dot,
+        }
+    }
+
+    /// One geodesic step of (27), `A exp(λ log(AᵀB))`, with exact derivatives:
+    /// `u = log Q`, `Q = AᵀB`: `u̇ = J_r⁻¹(u) ω_Q`, `ü = J_r⁻¹(u)(ω̇_Q − J̇_r u̇)`; then
+    /// `S = exp(λu)` has body rate `J_r(λu) λu̇` and derivative
+    /// `J̇_r(λu)[λu̇] λu̇ + J_r(λu) λü`.
+    fn geodesic_step(&self, b: &Self, lambda: T) -> Self {
+        let q = self.transpose().compose(b);
+        let u = log(&q.r);
+        let j_inv = right_jacobian_inv(&u);
+        let u_dot = j_inv * q.w;
+        let u_ddot = j_inv * (q.w_dot - right_jacobian_derivative(&u, &u_dot) * u_dot);
+        let (lu, lu_dot, lu_ddot) = (u * lambda, u_dot * lambda, u_ddot * lambda);
+        let jr = right_jacobian(&lu);
+        let s = Self {
+            r: exp(&lu),
+            w: jr * lu_dot,
+            w_dot: right_jacobian_derivative(&lu, &lu_dot) * lu_dot + jr * lu_ddot,
+        };
+        self.compose(&s)
+    }
+}
+
+/// Builds the virtual leader of a follower from its parents' messages (eqs. (26)–(32)).
+///
+/// `parents`, `lambda` (eq. (28), `lambda[0] = 1`) and `gamma` (eq. (30)) are in ascending
+/// parent order. The fleet shares `params` (`m`, `J`). Allocation-free.
+pub fn virtual_leader<T: RealField + Copy>(
+    params: &VehicleParams<T>,
+    parents: &[Message<T>],
+    lambda: &[T],
+    gamma: &[T],
+    mode: KinematicsMode,
+) -> Result<VirtualLeader<T>, VirtualLeaderError> {
+    if parents.len() != lambda.len() || parents.len() != gamma.len() {
+        return Err(VirtualLeaderError::LengthMismatch {
+            parents: parents.len(),
+            lambda: lambda.len(),
+            gamma: gamma.len(),
+        });
+    }
+    let (Some(first), Some(&lambda0)) = (parents.first(), lambda.first()) else {
+        return Err(VirtualLeaderError::NoParents);
+    };
+    if lambda0 != T::one() {
+        return Err(VirtualLeaderError::FirstLambda {
+            value: vtol_so3::to_f64(lambda0),
+        });
+    }
+    if let Some(index) = parents.iter().position(|m| !m.is_finite()) {
+        return Err(VirtualLeaderError::NonFiniteMessage { index });
+    }
+
+    let e3 = Vector3::z();
+    let inv_m = T::one() / params.mass();
+    let two = T::one() + T::one();
+    let zero = Vector3::zeros();
+    let mut out = VirtualLeader {
+        attitude: first.state.attitude,
+        angular_velocity: zero,
+        angular_acceleration: zero,
+        torque: zero,
+        position: zero,
+        velocity: zero,
+        feedforward: zero,
+        feedforward_dot: zero,
+        feedforward_ddot: zero,
+    };
+    for (m, &g) in parents.iter().zip(gamma) {
+        let s = &m.state;
+        let w = s.angular_velocity;
+        let w_dot = params.angular_acceleration(&w, &m.torque);
+        // (f R e₃)˙ = ḟ R e₃ + f R (ω × e₃);
+        // (f R e₃)¨ = f̈ R e₃ + 2 ḟ R (ω × e₃) + f R (ω × (ω × e₃) + ω̇ × e₃).
+        let we3 = w.cross(&e3);
+        let r = &s.attitude;
+        let a = r * e3 * m.thrust;
+        let a_dot = r * (e3 * m.thrust_dot + we3 * m.thrust);
+        let a_ddot = r
+            * (e3 * m.thrust_ddot
+                + we3 * (two * m.thrust_dot)
+                + (w.cross(&we3) + w_dot.cross(&e3)) * m.thrust);
+        out.position += (s.position - m.offset) * g;
+        out.velocity += s.velocity * g;
+        out.feedforward += a * (g * inv_m);
+        out.feedforward_dot += a_dot * (g * inv_m);
+        out.feedforward_ddot += a_ddot * (g * inv_m);
+        out.torque += m.torque * g;
+        if mode == KinematicsMode::Paper {
+            out.angular_velocity += w * g;
+            out.angular_acceleration += w_dot * g;
+        }
+    }
+
+    let rest = parents.iter().zip(lambda).skip(1);
+    match mode {
+        KinematicsMode::Paper => {
+            for (m, &l) in rest {
+                out.attitude = geodesic(&out.attitude, &m.state.attitude, l);
+            }
+        }
+        KinematicsMode::Exact => {
+            let jet = |m: &Message<T>| AttitudeJet {
+                r: m.state.attitude,
+                w: m.state.angular_velocity,
+                w_dot: params.angular_acceleration(&m.state.angular_velocity, &m.torque),
+            };
+            let mut acc = jet(first);
+            for (m, &l) in rest {
+                acc = acc.geodesic_step(&jet(m), l);
+            }
+            out.attitude = acc.r;
+            out.angular_velocity = acc.w;
+            out.angular_acceleration = acc.w_dot;
+        }
+    }
+
+    let finite = vtol_so3::all_finite(out.attitude.matrix())
+        && [
+            out.angular_velocity,
+            out.angular_acceleration,
+            out.torque,
+            out.position,
+            out.velocity,
+            out.feedforward,
+            out.feedforward_dot,
+            out.feedforward_ddot,
+        ]
+        .iter()
+        .all(vtol_so3::all_finite);
+    if finite {
+        Ok(out)
+    } else {
+        Err(VirtualLeaderError::NonFinite)
+    }
+}

@@ -1,0 +1,219 @@
+//! The geodesic step sizes `λ_ij` of eq. (28) and the convex weights `γ_ij` of eq. (30).
+//!
+//! Follower `i` builds its virtual leader by walking its parents `N_i` in ascending index
+//! order, moving the fraction `λ_ij` of the way from the running combination toward
+//! parent `j` (eq. (27)). The smallest-index parent gets `λ = 1` (the walk jumps to it);
+//! every other parent a value in `(0, 1)`. Unrolling the walk on a vector space gives
+//! `γ_ij = λ_ij Π_{k ∈ N_i, k > j} (1 − λ_ik)` (eq. (30); errata 1 and 10 of the reading
+//! notes: the printed (29) swaps `λ` and `1 − λ`, and `i` ranges over the followers).
+
+use nalgebra::RealField;
+use serde::{Deserialize, Serialize};
+
+use crate::graph::Graph;
+
+/// The default `λ_ij` for a non-first parent (reading notes: the paper gives no value).
+pub const DEFAULT_LAMBDA: f64 = 0.5;
+
+/// Why a `λ` configuration was refused.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum WeightError {
+    /// A `λ` outside the open interval `(0, 1)` required by eq. (28) for non-first parents.
+    #[error("`{field}` λ = {value} for edge {child} ← {parent} must lie in (0, 1) (eq. (28))")]
+    LambdaOutOfRange {
+        /// `default_lambda` or `overrides`.
+        field: &'static str,
+        /// The edge's child (0 for the default, which is not tied to an edge).
+        child: usize,
+        /// The edge's parent (0 for the default).
+        parent: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// An override for a pair that is not an edge of the graph.
+    #[error("λ override for {child} ← {parent}: not an edge of the graph")]
+    NotAnEdge {
+        /// The override's child.
+        child: usize,
+        /// The override's parent.
+        parent: usize,
+    },
+    /// An override for the smallest-index parent, whose `λ` eq. (28) fixes to 1.
+    #[error(
+        "λ override for {child} ← {parent}: {parent} is the first parent of {child}, \
+         whose λ is fixed to 1 by eq. (28) (got {value})"
+    )]
+    FirstParent {
+        /// The override's child.
+        child: usize,
+        /// The override's parent.
+        parent: usize,
+        /// The value that was given.
+        value: f64,
+    },
+}
+
+/// One per-edge `λ_ij` override.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LambdaOverride {
+    /// Follower `i`.
+    pub child: usize,
+    /// Parent `j ∈ N_i` (not the smallest-index one).
+    pub parent: usize,
+    /// `λ_ij ∈ (0, 1)`.
+    pub lambda: f64,
+}
+
+/// The `λ` of every non-first parent: a default plus per-edge overrides (eq. (28)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LambdaConfig {
+    /// `λ_ij` for every non-first parent without an override, in `(0, 1)`.
+    pub default_lambda: f64,
+    /// Per-edge values; a later entry for the same edge wins.
+    #[serde(default)]
+    pub overrides: Vec<LambdaOverride>,
+}
+
+impl Default for LambdaConfig {
+    fn default() -> Self {
+        Self {
+            default_lambda: DEFAULT_LAMBDA,
+            overrides: Vec::new(),
+        }
+    }
+}
+
+fn check_open_unit(
+    field: &'static str,
+    child: usize,
+    parent: usize,
+    value: f64,
+) -> Result<(), WeightError> {
+    if value.is_finite() && value > 0.0 && value < 1.0 {
+        Ok(())
+    } else {
+        Err(WeightError::LambdaOutOfRange {
+            field,
+            child,
+            parent,
+            value,
+        })
+    }
+}
+
+impl LambdaConfig {
+    /// All non-first parents get `default_lambda ∈ (0, 1)`.
+    pub fn new(default_lambda: f64) -> Result<Self, WeightError> {
+        check_open_unit("default_lambda", 0, 0, default_lambda)?;
+        Ok(Self {
+            default_lambda,
+            overrides: Vec::new(),
+        })
+    }
+
+    /// Adds the override `λ_{child,parent} = lambda ∈ (0, 1)`.
+    pub fn with_override(
+        mut self,
+        child: usize,
+        parent: usize,
+        lambda: f64,
+    ) -> Result<Self, WeightError> {
+        check_open_unit("overrides", child, parent, lambda)?;
+        self.overrides.push(LambdaOverride {
+            child,
+            parent,
+            lambda,
+        });
+        Ok(self)
+    }
+}
+
+/// Per-edge values aligned with the graph's parent rows: `row(i)[k]` belongs to the edge
+/// `i ← graph.parents(i)[k]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EdgeWeights {
+    values: Vec<f64>,
+    start: Vec<usize>,
+}
+
+impl EdgeWeights {
+    /// The values of follower `i`'s edges, in ascending parent order; empty for the leader
+    /// and for an index out of range.
+    pub fn row(&self, i: usize) -> &[f64] {
+        match (self.start.get(i), self.start.get(i + 1)) {
+            (Some(&a), Some(&b)) => self.values.get(a..b).unwrap_or(&[]),
+            _ => &[],
+        }
+    }
+
+    /// The number of nodes covered (leader included).
+    pub fn nodes(&self) -> usize {
+        self.start.len().saturating_sub(1)
+    }
+}
+
+/// `λ_ij` of eq. (28) for every edge of `graph`: 1 for the smallest-index parent of each
+/// follower, the configured value in `(0, 1)` for the others.
+pub fn lambda_weights(graph: &Graph, config: &LambdaConfig) -> Result<EdgeWeights, WeightError> {
+    check_open_unit("default_lambda", 0, 0, config.default_lambda)?;
+    let nodes = graph.nodes();
+    let mut start = Vec::with_capacity(nodes + 1);
+    let mut values = Vec::with_capacity(graph.edge_count());
+    start.push(0);
+    for i in 0..nodes {
+        for k in 0..graph.parents(i).len() {
+            values.push(if k == 0 { 1.0 } else { config.default_lambda });
+        }
+        start.push(values.len());
+    }
+    let mut out = EdgeWeights { values, start };
+    for o in &config.overrides {
+        check_open_unit("overrides", o.child, o.parent, o.lambda)?;
+        let Ok(k) = graph.parents(o.child).binary_search(&o.parent) else {
+            return Err(WeightError::NotAnEdge {
+                child: o.child,
+                parent: o.parent,
+            });
+        };
+        if k == 0 {
+            return Err(WeightError::FirstParent {
+                child: o.child,
+                parent: o.parent,
+                value: o.lambda,
+            });
+        }
+        if let (Some(&a), Some(_)) = (out.start.get(o.child), out.start.get(o.child + 1))
+            && let Some(v) = out.values.get_mut(a + k)
+        {
+            *v = o.lambda;
+        }
+    }
+    Ok(out)
+}
+
+/// `γ_ij` of eq. (30) for every edge, from the `λ_ij` of [`lambda_weights`].
+pub fn gamma_weights(lambda: &EdgeWeights) -> EdgeWeights {
+    let mut values = lambda.values.clone();
+    for i in 0..lambda.nodes() {
+        if let (Some(&a), Some(&b)) = (lambda.start.get(i), lambda.start.get(i + 1))
+            && let (Some(l), Some(g)) = (lambda.values.get(a..b), values.get_mut(a..b))
+        {
+            gamma_row(l, g);
+        }
+    }
+    EdgeWeights {
+        values,
+        start: lambda.start.clone(),
+    }
+}
+
+/// One follower's `γ` from its `λ` (both in ascending parent order), eq. (30):
+/// `γ_k = λ_k Π_{m > k} (1 − λ_m)`. With `λ_0 = 1` the weights are non-negative and sum
+/// to 1 (the product telescopes). Writes `min(lambda.len(), gamma.len())` entries.
+pub fn gamma_row<T: RealField + Copy>(lambda: &[T], gamma: &mut [T]) {
+    let mut tail = T::one();
+    for (l, g) in lambda.iter().zip(gamma.iter_mut()).rev() {
+        *g = *l * tail;
+        tail *= T::one() - *l;
+    }
+}

@@ -1,0 +1,113 @@
+//! Zero heap allocations in `Formation::step` after construction (both control modes,
+//! both kinematics modes), measured with a counting global allocator. One test function
+//! so that no parallel test disturbs the count.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nalgebra::Vector3;
+use vtol_control::Gains;
+use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
+use vtol_formation::{ControlMode, Formation, FormationConfig, KinematicsMode, layered};
+use vtol_so3::exp;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// Only allocations made by the thread under test are counted (the test harness's
+    /// own threads may allocate at any time).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(Cell::get) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn formation(kinematics: KinematicsMode, control: ControlMode<f64>) -> Formation<f64> {
+    let params = VehicleParams::paper();
+    let graph = layered(12, 3, 3, 42).unwrap();
+    let offsets: Vec<_> = (0..12)
+        .map(|k| Vector3::new(5.0 * k as f64, -3.0 * k as f64, -10.0))
+        .collect();
+    let followers: Vec<_> = offsets
+        .iter()
+        .enumerate()
+        .map(|(k, d)| {
+            VehicleState::at_rest(
+                d + Vector3::new(2.0, -1.0, 3.0),
+                exp(&Vector3::new(0.1 * k as f64 / 12.0, 0.2, 0.3)),
+            )
+        })
+        .collect();
+    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
+    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
+    let mut cfg = FormationConfig::new(
+        params,
+        Gains::paper(),
+        43.3,
+        leader,
+        Box::new(SinusoidalTorque::paper()),
+        graph,
+        followers,
+        offsets,
+    );
+    cfg.kinematics = kinematics;
+    cfg.control = control;
+    Formation::new(cfg).unwrap()
+}
+
+#[test]
+fn formation_step_does_not_allocate() {
+    // The counter sees this thread's allocations.
+    COUNTING.with(|c| c.set(true));
+    let probe: Vec<u8> = std::hint::black_box(Vec::with_capacity(8));
+    COUNTING.with(|c| c.set(false));
+    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 1);
+    drop(probe);
+    for kinematics in [KinematicsMode::Paper, KinematicsMode::Exact] {
+        for control in [
+            ControlMode::Continuous,
+            ControlMode::ZeroOrderHold { period: 0.013 },
+        ] {
+            let mut f = formation(kinematics, control);
+            // Warm-up.
+            for _ in 0..10 {
+                f.step(0.005).unwrap();
+            }
+            let before = ALLOCATIONS.load(Ordering::SeqCst);
+            COUNTING.with(|c| c.set(true));
+            let mut ok = true;
+            for _ in 0..500 {
+                ok &= f.step(0.005).is_ok();
+            }
+            COUNTING.with(|c| c.set(false));
+            let after = ALLOCATIONS.load(Ordering::SeqCst);
+            assert!(ok, "every step succeeded");
+            assert_eq!(after - before, 0, "{kinematics:?} {control:?}");
+            // The steps did something (guards against a vacuous loop).
+            assert!((f.time() - 2.55).abs() < 1e-9);
+        }
+    }
+}
