@@ -1,0 +1,292 @@
+//! Runs a [`Scenario`]: builds a [`Formation`] (Algorithm 1), steps it over the horizon
+//! and records every agent at the log rate into a [`Log`] sized before the run, plus
+//! per-step extremes of each follower's inputs ([`StepExtrema`]).
+//!
+//! The stepping loop does not allocate: the log, the state snapshot and the extremes are
+//! allocated once before it.
+
+use std::time::Instant;
+
+use nalgebra::Vector3;
+use vtol_control::Gains;
+use vtol_dynamics::{ConstantSchedule, InputSchedule, Method, SinusoidalTorque, VehicleState};
+use vtol_formation::{ControlMode, Formation, FormationConfig, FormationError, KinematicsMode};
+
+use crate::error::{RunError, ScenarioError};
+use crate::log::{Log, LogRow};
+use crate::scenario::{self, IntegratorMethod, Kinematics, LeaderInputsSpec, Scenario};
+use crate::summary::{StepExtrema, Summary, SummaryContext, summarise};
+
+/// A finished run: the log and its summary.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// Every agent at every log instant.
+    pub log: Log,
+    /// Per-follower figures.
+    pub summary: Summary,
+}
+
+/// Where a run is, for progress reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    /// Simulated time reached, s.
+    pub time_s: f64,
+    /// Horizon, s.
+    pub duration_s: f64,
+    /// Steps done.
+    pub steps_done: usize,
+    /// Steps in all.
+    pub steps_total: usize,
+}
+
+/// Smallest accepted `1 + tr E(0)`: closer to the boundary of `D` than this, `e_E` (17)
+/// and Ψ (19) are ~1e6 times their value at a quarter turn and the run is meaningless.
+pub const DOMAIN_MARGIN: f64 = 1e-6;
+
+/// The leader's input schedule of the scenario.
+fn schedule(s: &Scenario) -> Box<dyn InputSchedule<f64> + Send> {
+    match &s.leader.inputs {
+        LeaderInputsSpec::Hover => Box::new(ConstantSchedule::new(
+            s.vehicle.mass_kg * s.vehicle.gravity_m_s2,
+            Vector3::zeros(),
+        )),
+        LeaderInputsSpec::Constant {
+            thrust_n,
+            torque_n_m,
+        } => Box::new(ConstantSchedule::new(
+            *thrust_n,
+            Vector3::new(torque_n_m[0], torque_n_m[1], torque_n_m[2]),
+        )),
+        LeaderInputsSpec::SinusoidalTorque {
+            thrust_n,
+            amplitude_n_m,
+            angular_frequency_rad_s,
+        } => Box::new(SinusoidalTorque {
+            thrust: *thrust_n,
+            amplitude: *amplitude_n_m,
+            frequency: *angular_frequency_rad_s,
+        }),
+    }
+}
+
+/// Maps a formation error at construction (t = t0) to the scenario field it comes from.
+fn build_error(s: &Scenario, e: FormationError) -> ScenarioError {
+    let follower_path = |i: usize| format!("followers[{}]", i.saturating_sub(1));
+    match &e {
+        FormationError::OutsideDomain { follower, trace } => ScenarioError::invalid(
+            &follower_path(*follower),
+            &format!(
+                "initial attitude error E(0) = R_cᵀR has tr E = {trace}: outside \
+                 D = {{tr E > -1}} of Lemma 4"
+            ),
+        ),
+        FormationError::Controller(_) => ScenarioError::invalid("gains", &e.to_string()),
+        FormationError::Weights(_) => ScenarioError::invalid("graph", &e.to_string()),
+        FormationError::VanishingVirtualControl { follower, .. }
+        | FormationError::VirtualLeader { follower, .. }
+        | FormationError::Control { follower, .. } => {
+            ScenarioError::invalid(&follower_path(*follower), &e.to_string())
+        }
+        _ => ScenarioError::invalid(&s.name, &e.to_string()),
+    }
+}
+
+/// Builds the formation of a (validated) scenario and checks the initial attitude errors
+/// against Lemma 4's domain `D` (with the margin [`DOMAIN_MARGIN`]).
+pub fn build(s: &Scenario) -> Result<Formation<f64>, ScenarioError> {
+    let params = s.vehicle.params()?;
+    let (graph, lambda) = s.graph()?;
+    let leader = s.leader.initial_state()?;
+    let followers = s
+        .followers
+        .iter()
+        .enumerate()
+        .map(|(k, f)| f.initial_state(k))
+        .collect::<Result<Vec<VehicleState<f64>>, _>>()?;
+    let offsets = s.followers.iter().map(scenario::Follower::offset).collect();
+    let g = &s.gains;
+    let gains = Gains {
+        k1: g.k1,
+        k2: g.k2,
+        alpha1: g.alpha1,
+        alpha2: g.alpha2,
+    };
+    let mut config = FormationConfig::new(
+        params,
+        gains,
+        g.f_min_n,
+        leader,
+        schedule(s),
+        graph,
+        followers,
+        offsets,
+    );
+    config.lambda = lambda;
+    config.kinematics = match s.simulation.kinematics {
+        Kinematics::Paper => KinematicsMode::Paper,
+        Kinematics::Exact => KinematicsMode::Exact,
+    };
+    config.method = match s.simulation.integrator.method {
+        IntegratorMethod::Rk4 => Method::Rk4,
+        IntegratorMethod::LieEuler => Method::LieEuler,
+    };
+    config.control = match s.simulation.control {
+        scenario::ControlMode::Continuous => ControlMode::Continuous,
+        scenario::ControlMode::ZeroOrderHold { rate_hz } => ControlMode::ZeroOrderHold {
+            period: 1.0 / rate_hz,
+        },
+    };
+    let formation = Formation::new(config).map_err(|e| build_error(s, e))?;
+    for (k, out) in formation.outputs().iter().enumerate() {
+        let trace = out.diagnostics.attitude_error.matrix().trace();
+        if !trace.is_finite() || 1.0 + trace <= DOMAIN_MARGIN {
+            return Err(ScenarioError::invalid(
+                &format!("followers[{k}]"),
+                &format!(
+                    "initial attitude error E(0) = R_cᵀR has tr E = {trace:.9} (a rotation of \
+                     {:.4}°): at the boundary of D = {{tr E > -1}} of Lemma 4",
+                    vtol_so3::angle(&out.diagnostics.attitude_error).to_degrees()
+                ),
+            ));
+        }
+    }
+    Ok(formation)
+}
+
+fn arr(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// One log row per agent at the formation's current time, from the state snapshot taken
+/// at that time and the control outputs evaluated there.
+fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>], t: f64) {
+    let Some(leader) = states.first() else {
+        return;
+    };
+    let li = formation.leader_inputs();
+    log.push(LogRow {
+        t,
+        agent: 0,
+        p: arr(&leader.position),
+        v: arr(&leader.velocity),
+        euler: arr(&vtol_so3::to_euler(&leader.attitude)),
+        omega: arr(&leader.angular_velocity),
+        thrust: li.thrust,
+        torque: arr(&li.torque),
+        ..LogRow::default()
+    });
+    let offsets = formation.offsets();
+    for (i, (state, out)) in states.iter().skip(1).zip(formation.outputs()).enumerate() {
+        let agent = i + 1;
+        let d = offsets.get(agent).copied().unwrap_or_else(Vector3::zeros);
+        // E = R_0ᵀ R_i; e_ω = ω_i − Eᵀ ω_0 (body-frame rate error, as in (4b)).
+        let e = leader.attitude.inverse() * state.attitude;
+        log.push(LogRow {
+            t,
+            agent,
+            p: arr(&state.position),
+            v: arr(&state.velocity),
+            euler: arr(&vtol_so3::to_euler(&state.attitude)),
+            omega: arr(&state.angular_velocity),
+            thrust: out.inputs.thrust,
+            torque: arr(&out.inputs.torque),
+            position_error: arr(&(state.position - leader.position - d)),
+            attitude_error_deg: vtol_so3::angle(&e).to_degrees(),
+            velocity_error: arr(&(state.velocity - leader.velocity)),
+            rate_error: arr(&(state.angular_velocity - e.inverse() * leader.angular_velocity)),
+            heading_fallback: out.diagnostics.heading_fallback,
+        });
+    }
+}
+
+/// Runs `s` to the end.
+pub fn run(s: &Scenario) -> Result<Run, RunError> {
+    run_with_progress(s, &mut |_| true)
+}
+
+/// Runs `s`, calling `progress` about a hundred times along the way; the run stops with
+/// [`RunError::Cancelled`] when it returns `false`.
+pub fn run_with_progress(
+    s: &Scenario,
+    progress: &mut dyn FnMut(Progress) -> bool,
+) -> Result<Run, RunError> {
+    s.validate()?;
+    let mut formation = build(s)?;
+    let sim = &s.simulation;
+    let dt = sim.integrator.step_s;
+    let steps = sim.steps();
+    let log_every = sim.log_every().max(1);
+    let agents = formation.states().len();
+    let mut log = Log::with_capacity(agents, steps / log_every + 1);
+    let mut snapshot: Vec<VehicleState<f64>> = formation.states().to_vec();
+    let mut extrema = vec![StepExtrema::default(); formation.followers()];
+    let band = s.vehicle.mass_kg * (s.gains.k1 + s.gains.k2);
+    let report_every = (steps / 100).max(1);
+    let started = Instant::now();
+
+    // Step k goes from t_k = k·dt to t_{k+1}; its first evaluation (recorded by the
+    // formation) is at t_k with the states at t_k, which is what row k pairs. The final
+    // instant t_N needs one more evaluation: an extra step whose result is discarded.
+    for k in 0..=steps {
+        let t = k as f64 * dt;
+        let log_now = k % log_every == 0;
+        if log_now {
+            snapshot.copy_from_slice(formation.states());
+        }
+        if let Err(e) = formation.step(dt) {
+            if k == steps {
+                // The states at t_N are final; keep the last recorded outputs for row N.
+                if log_now {
+                    record(&mut log, &formation, &snapshot, t);
+                }
+                break;
+            }
+            return Err(RunError::Step {
+                time_s: t,
+                reason: e.to_string(),
+            });
+        }
+        let f_d = formation.leader_inputs().thrust;
+        for (x, out) in extrema.iter_mut().zip(formation.outputs()) {
+            x.update(
+                t,
+                out.inputs.thrust,
+                out.inputs.torque.norm(),
+                out.diagnostics.heading_fallback,
+                f_d,
+                band,
+            );
+        }
+        if log_now {
+            record(&mut log, &formation, &snapshot, t);
+        }
+        if k % report_every == 0 {
+            let p = Progress {
+                time_s: t,
+                duration_s: sim.duration_s,
+                steps_done: k,
+                steps_total: steps,
+            };
+            if !progress(p) {
+                return Err(RunError::Cancelled { time_s: t });
+            }
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let parents: Vec<Vec<usize>> = (1..agents)
+        .map(|i| formation.graph().parents(i).to_vec())
+        .collect();
+    let ctx = SummaryContext {
+        scenario: &s.name,
+        description: &s.description,
+        duration_s: sim.duration_s,
+        step_s: dt,
+        steps,
+        parents: &parents,
+        leader_thrust_n: s.leader.inputs.thrust(&s.vehicle),
+        thrust_band_n: band,
+        wall_time_s: wall,
+    };
+    let summary = summarise(&log, &ctx, &extrema);
+    Ok(Run { log, summary })
+}
