@@ -476,3 +476,81 @@ mod random_states {
         }
     }
 }
+
+/// `step_with_force`: a hovering vehicle (`f = m g`, level, `τ = 0`) under a force
+/// `F(t) = F₀ + F₁ t` has `v(t) = (F₀ t + F₁ t²/2)/m`, `p(t) = (F₀ t²/2 + F₁ t³/6)/m`,
+/// polynomials of degree ≤ 3 that RK4 integrates exactly (round-off only: 1e-12). A zero
+/// force reproduces `step`; a non-finite force is an error naming the vehicle.
+#[test]
+fn multi_step_with_force() {
+    let params = VehicleParams::paper();
+    let m = params.mass();
+    let hover = Inputs {
+        thrust: m * params.gravity(),
+        torque: Vector3::zeros(),
+    };
+    let f0 = Vector3::new(1.5, -2.0, 0.5);
+    let f1 = Vector3::new(-0.3, 0.2, 0.1);
+    let mut states = [VehicleState::at_rest(Vector3::zeros(), Rotation3::identity()); 2];
+    let mut stepper = MultiStepper::new(2);
+    let dt = 0.01;
+    for k in 0..200 {
+        stepper
+            .step_with_force(
+                Method::Rk4,
+                &[params; 2],
+                &mut states,
+                k as f64 * dt,
+                dt,
+                |_, _, out: &mut [Inputs<f64>]| {
+                    out.fill(hover);
+                    Ok::<_, Infallible>(())
+                },
+                // Vehicle 1 feels no force.
+                |t, i, _| {
+                    if i == 0 {
+                        f0 + f1 * t
+                    } else {
+                        Vector3::zeros()
+                    }
+                },
+            )
+            .unwrap();
+    }
+    let t: f64 = 2.0;
+    let v = (f0 * t + f1 * (t * t / 2.0)) / m;
+    let p = (f0 * (t * t / 2.0) + f1 * (t * t * t / 6.0)) / m;
+    assert!((states[0].velocity - v).norm() < 1e-12);
+    assert!((states[0].position - p).norm() < 1e-12);
+    assert!(states[1].velocity.norm() < 1e-12 && states[1].position.norm() < 1e-12);
+
+    // Zero force is bit-identical to `step` for a tumbling vehicle.
+    let x0 = tumbling();
+    let (mut a, mut b) = ([x0], [x0]);
+    let law = |t: f64, s: &[VehicleState<f64>], out: &mut [Inputs<f64>]| {
+        out[0] = thrusting_law(t, &s[0])?;
+        Ok::<_, Infallible>(())
+    };
+    let mut sa = MultiStepper::new(1);
+    let mut sb = MultiStepper::new(1);
+    for k in 0..50 {
+        let t = k as f64 * 0.01;
+        sa.step(Method::Rk4, &[params], &mut a, t, 0.01, law)
+            .unwrap();
+        sb.step_with_force(Method::Rk4, &[params], &mut b, t, 0.01, law, |_, _, _| {
+            Vector3::zeros()
+        })
+        .unwrap();
+    }
+    assert_eq!(a[0].position, b[0].position);
+    assert_eq!(a[0].velocity, b[0].velocity);
+    assert_eq!(a[0].attitude, b[0].attitude);
+    assert_eq!(a[0].angular_velocity, b[0].angular_velocity);
+
+    let err = sa
+        .step_with_force(Method::Rk4, &[params], &mut a, 0.0, 0.01, law, |_, _, _| {
+            Vector3::new(f64::NAN, 0.0, 0.0)
+        })
+        .unwrap_err();
+    assert!(format!("{err}").contains("vehicle 0"), "{err}");
+}

@@ -19,14 +19,17 @@ use vtol_control::{
 };
 use vtol_dynamics::{
     ConstantSchedule, DynamicsError, InputSchedule, Inputs, LeaderInputs, Method, MultiStepper,
-    StepError, VehicleParams, VehicleState,
+    QuadMixer, StepError, VehicleParams, VehicleState,
 };
 use vtol_so3::{all_finite, to_f64};
 
+use crate::faults::{
+    FaultConfig, FaultError, FaultEvent, FollowerStatus, NoiseSample, SensorNoise, WindField,
+};
 use crate::graph::Graph;
 use crate::message::Message;
 use crate::virtual_leader::{KinematicsMode, VirtualLeader, VirtualLeaderError, virtual_leader};
-use crate::weights::{LambdaConfig, WeightError, gamma_weights, lambda_weights};
+use crate::weights::{LambdaConfig, WeightError, gamma_row, gamma_weights, lambda_weights};
 
 /// When the followers' control law is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -102,6 +105,8 @@ pub struct FormationConfig<T: RealField + Copy> {
     pub control: ControlMode<T>,
     /// The initial time, s.
     pub t0: T,
+    /// Faults and disturbances (default: none).
+    pub faults: FaultConfig,
 }
 
 impl<T: RealField + Copy> FormationConfig<T> {
@@ -132,6 +137,7 @@ impl<T: RealField + Copy> FormationConfig<T> {
             method: Method::Rk4,
             control: ControlMode::Continuous,
             t0: T::zero(),
+            faults: FaultConfig::default(),
         }
     }
 }
@@ -170,6 +176,9 @@ pub enum FormationError {
     /// The `λ` configuration was refused.
     #[error("invalid λ configuration: {0}")]
     Weights(#[from] WeightError),
+    /// The fault configuration was refused.
+    #[error("invalid fault configuration: {0}")]
+    Faults(#[from] FaultError),
     /// The time step is not finite and positive.
     #[error("invalid time step dt = {dt}")]
     InvalidTimeStep {
@@ -247,104 +256,482 @@ impl FormationError {
     }
 }
 
+/// The immutable part of an evaluation, shared by all followers (and threads).
+struct Shared<T: RealField + Copy> {
+    params: VehicleParams<T>,
+    controller: Controller<T>,
+    kinematics: KinematicsMode,
+    noise: Option<SensorNoise>,
+    mixer: Option<QuadMixer<T>>,
+    seed: u64,
+    /// Message delay `k`, control periods.
+    delay: usize,
+}
+
+/// One node's evaluation state. Agents are stored by hierarchy level (level 0 the leader,
+/// then level 1, …; ascending node index within a level), so that one level is a
+/// contiguous slice whose parents all sit in the slice before it.
+#[derive(Clone)]
+struct Agent<T: RealField + Copy> {
+    /// The graph node.
+    node: usize,
+    /// `d_i0` (zero for the leader).
+    offset: Vector3<T>,
+    /// The parents' slots, aligned with `graph.parents(node)`.
+    parent_slots: Vec<usize>,
+    /// Per-edge inbox, aligned with `graph.parents(node)`.
+    inbox: Vec<Message<T>>,
+    /// `λ_ij` (28) and `γ_ij` (30), aligned with `graph.parents(node)`; 0 once dropped.
+    lambda: Vec<T>,
+    gamma: Vec<T>,
+    /// The configured `λ` (1 for the first parent), to re-apply (28) after a loss.
+    lambda_cfg: Vec<T>,
+    /// Dropped edges (parent loss); empty if the agent has no scheduled loss.
+    dropped: Vec<bool>,
+    /// After a loss: the remaining edges and their messages, `λ`, `γ` (capacity reserved
+    /// at construction so a loss does not allocate).
+    degraded: bool,
+    act_edge: Vec<usize>,
+    act_inbox: Vec<Message<T>>,
+    act_lambda: Vec<T>,
+    act_gamma: Vec<T>,
+    /// The hover reference of an orphan.
+    held: Option<TrackingReference<T>>,
+    /// What the node published at the current evaluation.
+    sent: Message<T>,
+    /// The last `k + 1` periods' messages (ring buffer; empty without delay).
+    history: Vec<Message<T>>,
+    /// What the plant gets.
+    inputs: Inputs<T>,
+    /// Recorded at each period's first evaluation.
+    output: ControlOutput<T>,
+    vl: VirtualLeader<T>,
+    noise: NoiseSample<T>,
+    status: FollowerStatus,
+}
+
+impl<T: RealField + Copy> Agent<T> {
+    /// What children receive at control period `epoch`: the message of period
+    /// `epoch − k` (the initial one before that).
+    #[inline]
+    fn published(&self, epoch: u64, delay: usize) -> &Message<T> {
+        if delay == 0 {
+            return &self.sent;
+        }
+        let slot = (epoch.saturating_sub(delay as u64) % (delay as u64 + 1)) as usize;
+        self.history.get(slot).unwrap_or(&self.sent)
+    }
+
+    fn push_history(&mut self, epoch: u64, delay: usize) {
+        if delay > 0 {
+            let slot = (epoch % (delay as u64 + 1)) as usize;
+            if let Some(h) = self.history.get_mut(slot) {
+                *h = self.sent;
+            }
+        }
+    }
+
+    /// Algorithm 1, steps 2–7, for this follower (all parents already evaluated).
+    #[allow(clippy::too_many_arguments)]
+    fn evaluate(
+        &mut self,
+        sh: &Shared<T>,
+        lower: &[Agent<T>],
+        states: &[VehicleState<T>],
+        record: bool,
+        epoch: u64,
+        inbox_filled: bool,
+    ) -> Result<(), FormationError> {
+        let i = self.node;
+        if !inbox_filled {
+            for (dst, &ps) in self.inbox.iter_mut().zip(&self.parent_slots) {
+                if let Some(src) = lower.get(ps) {
+                    *dst = *src.published(epoch, sh.delay);
+                }
+            }
+        }
+        let Some(truth) = states.get(i) else {
+            return Err(FormationError::InvalidConfig {
+                field: "states",
+                reason: "too few states for the graph (value: the follower)",
+                value: i as f64,
+            });
+        };
+        let measured = match &sh.noise {
+            Some(noise) => {
+                if record {
+                    self.noise = NoiseSample::draw(noise, sh.seed, i, epoch);
+                }
+                self.noise.measure(truth)
+            }
+            None => *truth,
+        };
+        let vl_err = |source| FormationError::VirtualLeader {
+            follower: i,
+            source,
+        };
+        let (reference, vl) = if let Some(held) = &self.held {
+            (*held, None)
+        } else if self.degraded {
+            for (dst, &e) in self.act_inbox.iter_mut().zip(&self.act_edge) {
+                if let Some(src) = self.inbox.get(e) {
+                    *dst = *src;
+                }
+            }
+            let vl = virtual_leader(
+                &sh.params,
+                &self.act_inbox,
+                &self.act_lambda,
+                &self.act_gamma,
+                sh.kinematics,
+            )
+            .map_err(vl_err)?;
+            (vl.reference(&self.offset), Some(vl))
+        } else {
+            let vl = virtual_leader(
+                &sh.params,
+                &self.inbox,
+                &self.lambda,
+                &self.gamma,
+                sh.kinematics,
+            )
+            .map_err(vl_err)?;
+            (vl.reference(&self.offset), Some(vl))
+        };
+        let out = sh
+            .controller
+            .evaluate(&measured, &reference)
+            .map_err(|e| FormationError::control(i, e))?;
+        self.sent = Message {
+            state: measured,
+            offset: self.offset,
+            thrust: out.inputs.thrust,
+            thrust_dot: out.thrust_dot,
+            thrust_ddot: out.thrust_ddot,
+            torque: out.inputs.torque,
+        };
+        self.inputs = match &sh.mixer {
+            Some(mixer) => {
+                let cmd =
+                    mixer
+                        .allocate(&out.inputs)
+                        .map_err(|source| FormationError::Dynamics {
+                            vehicle: Some(i),
+                            source,
+                        })?;
+                if record {
+                    self.status.saturated = cmd.saturated;
+                    self.status.saturated_periods += u64::from(cmd.saturated);
+                }
+                cmd.applied
+            }
+            None => out.inputs,
+        };
+        if record {
+            self.output = out;
+            if let Some(vl) = vl {
+                self.vl = vl;
+            }
+            self.push_history(epoch, sh.delay);
+        }
+        Ok(())
+    }
+
+    /// Drops edge `e` (a parent loss) and re-applies (28), (30) over the remaining
+    /// parents. Returns the number of parents left. Does not allocate (capacities were
+    /// reserved at construction).
+    fn drop_edge(&mut self, e: usize) -> usize {
+        if let Some(d) = self.dropped.get_mut(e) {
+            *d = true;
+        }
+        self.degraded = true;
+        self.act_edge.clear();
+        self.act_lambda.clear();
+        for (k, (&dropped, &l)) in self.dropped.iter().zip(&self.lambda_cfg).enumerate() {
+            if !dropped {
+                // Eq. (28): the smallest remaining index walks to its parent (λ = 1).
+                let l = if self.act_edge.is_empty() {
+                    T::one()
+                } else {
+                    l
+                };
+                self.act_edge.push(k);
+                self.act_lambda.push(l);
+            }
+        }
+        let n = self.act_edge.len();
+        self.act_gamma.clear();
+        self.act_gamma.resize(n, T::zero());
+        gamma_row(&self.act_lambda, &mut self.act_gamma);
+        self.act_inbox.clear();
+        if let Some(&m) = self.inbox.first() {
+            self.act_inbox.resize(n, m);
+        }
+        self.lambda.fill(T::zero());
+        self.gamma.fill(T::zero());
+        for ((&e, &l), &g) in self
+            .act_edge
+            .iter()
+            .zip(&self.act_lambda)
+            .zip(&self.act_gamma)
+        {
+            if let (Some(lo), Some(go)) = (self.lambda.get_mut(e), self.gamma.get_mut(e)) {
+                *lo = l;
+                *go = g;
+            }
+        }
+        self.status.active_parents = n;
+        n
+    }
+}
+
 /// Everything one evaluation of all agents reads and writes (kept apart from the states
 /// and the stepper so the integrator can borrow them separately).
 struct Agents<T: RealField + Copy> {
-    params: VehicleParams<T>,
-    controller: Controller<T>,
+    shared: Shared<T>,
     schedule: Box<dyn InputSchedule<T> + Send>,
-    link: Box<dyn Link<T> + Send>,
-    kinematics: KinematicsMode,
-    /// Follower nodes in topological order (the leader excluded).
-    order: Vec<usize>,
+    /// A user link (`None`: ideal, the inboxes are filled by the followers themselves).
+    link: Option<Box<dyn Link<T> + Send>>,
+    /// Level-ordered agents; `agents[0]` is the leader.
+    agents: Vec<Agent<T>>,
+    /// `agents[level_start[ℓ]..level_start[ℓ + 1]]` is hierarchy level `ℓ`.
+    level_start: Vec<usize>,
+    /// The slot of every node.
+    slot_of: Vec<usize>,
     /// `offsets[i] = d_i0`, `offsets[0] = 0`.
     offsets: Vec<Vector3<T>>,
-    /// Parent rows: `parent_list[parent_start[i]..parent_start[i + 1]] = N_i`.
-    parent_start: Vec<usize>,
-    parent_list: Vec<usize>,
-    lambda: Vec<T>,
-    gamma: Vec<T>,
-    /// Per-edge inbox, aligned with `parent_list`.
-    inbox: Vec<Message<T>>,
-    /// What every node published at the current evaluation.
-    outbox: Vec<Message<T>>,
-    /// Recorded at the start of each step (and at construction), per follower `i − 1`.
+    /// Recorded at the start of each period (and at construction), per follower `i − 1`.
     outputs: Vec<ControlOutput<T>>,
     virtual_leaders: Vec<VirtualLeader<T>>,
     leader_inputs: LeaderInputs<T>,
+    /// Whether `outputs` and `virtual_leaders` hold a real evaluation yet.
+    recorded: bool,
+    /// Scheduled edge losses `(time, slot, edge)`, sorted; `losses[next_loss..]` pending.
+    losses: Vec<(T, usize, usize)>,
+    next_loss: usize,
+    /// Fault events in order (capacity reserved: pushing does not allocate).
+    events: Vec<FaultEvent>,
+    /// Evaluate the followers of one level in parallel (feature `parallel`).
+    parallel: bool,
 }
 
 impl<T: RealField + Copy> Agents<T> {
-    /// Algorithm 1 for all agents at time `t` with `states`; writes every vehicle's
-    /// inputs into `inputs`. With `record`, keeps the outputs for the accessors.
+    /// Algorithm 1 for all agents at time `t` with `states` (node order); writes every
+    /// vehicle's inputs into `inputs`. `record` marks the first evaluation of control
+    /// period `epoch`: losses are applied, noise is drawn, messages enter the delay
+    /// buffers and the outputs are kept for the accessors.
     fn evaluate(
         &mut self,
         t: T,
         states: &[VehicleState<T>],
         inputs: &mut [Inputs<T>],
         record: bool,
+        epoch: u64,
     ) -> Result<(), FormationError> {
         let li = self.schedule.inputs(t);
         if !li.is_finite() {
             return Err(FormationError::LeaderInputs { t: to_f64(t) });
         }
-        let zero = Vector3::zeros();
-        if let (Some(s0), Some(m0), Some(u0)) =
-            (states.first(), self.outbox.first_mut(), inputs.first_mut())
+        let delay = self.shared.delay;
+        if let (Some(s0), Some(a0), Some(u0)) =
+            (states.first(), self.agents.first_mut(), inputs.first_mut())
         {
-            *m0 = Message {
+            a0.sent = Message {
                 state: *s0,
-                offset: zero,
+                offset: Vector3::zeros(),
                 thrust: li.thrust,
                 thrust_dot: li.thrust_dot,
                 thrust_ddot: li.thrust_ddot,
                 torque: li.torque,
             };
             *u0 = li.inputs();
+            if record {
+                a0.push_history(epoch, delay);
+            }
         }
         if record {
             self.leader_inputs = li;
+            self.apply_losses(t, states)?;
         }
-        for &i in &self.order {
-            let (a, b) = (self.parent_start[i], self.parent_start[i + 1]);
-            for k in a..b {
-                let j = self.parent_list[k];
-                self.link
-                    .transmit(t, i, j, &self.outbox[j], &mut self.inbox[k]);
-            }
-            let vl = virtual_leader(
-                &self.params,
-                &self.inbox[a..b],
-                &self.lambda[a..b],
-                &self.gamma[a..b],
-                self.kinematics,
-            )
-            .map_err(|source| FormationError::VirtualLeader {
-                follower: i,
-                source,
-            })?;
-            let reference: TrackingReference<T> = vl.reference(&self.offsets[i]);
-            let out = self
-                .controller
-                .evaluate(&states[i], &reference)
-                .map_err(|e| FormationError::control(i, e))?;
-            self.outbox[i] = Message {
-                state: states[i],
-                offset: self.offsets[i],
-                thrust: out.inputs.thrust,
-                thrust_dot: out.thrust_dot,
-                thrust_ddot: out.thrust_ddot,
-                torque: out.inputs.torque,
+        for w in self.level_start.windows(2).skip(1) {
+            let (a, b) = match *w {
+                [a, b] => (a, b),
+                _ => continue,
             };
-            inputs[i] = out.inputs;
-            if record {
-                self.outputs[i - 1] = out;
-                self.virtual_leaders[i - 1] = vl;
+            let (lower, rest) = self.agents.split_at_mut(a);
+            let level = rest.get_mut(..b - a).unwrap_or(&mut []);
+            let filled = match &mut self.link {
+                Some(link) => {
+                    for ag in level.iter_mut() {
+                        for (k, (&ps, dst)) in
+                            ag.parent_slots.iter().zip(ag.inbox.iter_mut()).enumerate()
+                        {
+                            if ag.dropped.get(k) == Some(&true) {
+                                continue;
+                            }
+                            if let Some(src) = lower.get(ps) {
+                                link.transmit(
+                                    t,
+                                    ag.node,
+                                    src.node,
+                                    src.published(epoch, delay),
+                                    dst,
+                                );
+                            }
+                        }
+                    }
+                    true
+                }
+                None => false,
+            };
+            run_level(
+                &self.shared,
+                level,
+                lower,
+                states,
+                record,
+                epoch,
+                filled,
+                self.parallel,
+            )?;
+        }
+        for ag in self.agents.iter().skip(1) {
+            let i = ag.node;
+            if let Some(u) = inputs.get_mut(i) {
+                *u = ag.inputs;
+            }
+            if record
+                && let (Some(o), Some(v)) = (
+                    self.outputs.get_mut(i - 1),
+                    self.virtual_leaders.get_mut(i - 1),
+                )
+            {
+                *o = ag.output;
+                *v = ag.vl;
+            }
+        }
+        if record {
+            self.recorded = true;
+        }
+        Ok(())
+    }
+
+    /// Applies the losses due at `t` (the start of a control period).
+    fn apply_losses(&mut self, t: T, states: &[VehicleState<T>]) -> Result<(), FormationError> {
+        while let Some(&(time, slot, e)) = self.losses.get(self.next_loss) {
+            if time > t {
+                break;
+            }
+            self.next_loss += 1;
+            let Some(ag) = self.agents.get_mut(slot) else {
+                continue;
+            };
+            if ag.dropped.get(e) != Some(&false) {
+                continue;
+            }
+            let parent_slot = ag.parent_slots.get(e).copied().unwrap_or(0);
+            let left = ag.drop_edge(e);
+            let child = ag.node;
+            let parent = self.slot_to_node(parent_slot);
+            self.events.push(FaultEvent::ParentDropped {
+                time: to_f64(t),
+                child,
+                parent,
+            });
+            if left == 0 {
+                let (position, heading) = match (self.recorded, self.virtual_leaders.get(child - 1))
+                {
+                    (true, Some(vl)) => (
+                        vl.position + self.offsets[child],
+                        vl.attitude * Vector3::x(),
+                    ),
+                    _ => match states.get(child) {
+                        Some(s) => (s.position, s.attitude * Vector3::x()),
+                        None => (Vector3::zeros(), Vector3::x()),
+                    },
+                };
+                let held = hold_reference(&self.shared.params, position, heading)
+                    .map_err(|e| FormationError::control(child, e))?;
+                if let Some(ag) = self.agents.get_mut(slot) {
+                    ag.held = Some(held);
+                    ag.status.orphaned_at = Some(to_f64(t));
+                }
+                self.events.push(FaultEvent::Orphaned {
+                    time: to_f64(t),
+                    follower: child,
+                });
             }
         }
         Ok(())
     }
+
+    fn slot_to_node(&self, slot: usize) -> usize {
+        self.agents.get(slot).map_or(0, |a| a.node)
+    }
+
+    fn agent(&self, node: usize) -> Option<&Agent<T>> {
+        self.slot_of.get(node).and_then(|&s| self.agents.get(s))
+    }
 }
+
+/// The set point an orphan hovers at (Section III-C): `position`, level, with the yaw of
+/// `heading` projected on the horizontal plane (0 if it is vertical).
+fn hold_reference<T: RealField + Copy>(
+    params: &VehicleParams<T>,
+    position: Vector3<T>,
+    heading: Vector3<T>,
+) -> Result<TrackingReference<T>, ControlError> {
+    let yaw = if heading.x.is_zero() && heading.y.is_zero() {
+        T::zero()
+    } else {
+        heading.y.atan2(heading.x)
+    };
+    TrackingReference::set_point(
+        params,
+        position,
+        Rotation3::from_axis_angle(&Vector3::z_axis(), yaw),
+    )
+}
+
+/// Evaluates the followers of one hierarchy level; their parents (in `lower`) are done.
+/// In parallel mode the level is split into disjoint chunks; on error the level is
+/// re-run sequentially so the error reported is the first in level order, as without
+/// `parallel`.
+#[allow(clippy::too_many_arguments)]
+fn run_level<T: RealField + Copy>(
+    sh: &Shared<T>,
+    level: &mut [Agent<T>],
+    lower: &[Agent<T>],
+    states: &[VehicleState<T>],
+    record: bool,
+    epoch: u64,
+    filled: bool,
+    parallel: bool,
+) -> Result<(), FormationError> {
+    #[cfg(feature = "parallel")]
+    if parallel && level.len() >= 2 * PARALLEL_MIN_CHUNK {
+        use rayon::prelude::*;
+        let ok = level
+            .par_iter_mut()
+            .with_min_len(PARALLEL_MIN_CHUNK)
+            .try_for_each(|ag| ag.evaluate(sh, lower, states, record, epoch, filled))
+            .is_ok();
+        if ok {
+            return Ok(());
+        }
+    }
+    #[cfg(not(feature = "parallel"))]
+    let _ = parallel;
+    for ag in level.iter_mut() {
+        ag.evaluate(sh, lower, states, record, epoch, filled)?;
+    }
+    Ok(())
+}
+
+/// The fewest followers one parallel task evaluates (a level shorter than twice this
+/// runs sequentially: below that, scheduling costs more than it saves).
+#[cfg(feature = "parallel")]
+const PARALLEL_MIN_CHUNK: usize = 32;
 
 /// A leader and `n` followers running Algorithm 1 (Section IV).
 pub struct Formation<T: RealField + Copy> {
@@ -361,19 +748,31 @@ pub struct Formation<T: RealField + Copy> {
     t: T,
     /// Index of the next control sample (zero-order hold).
     sample: u64,
+    /// Steps taken (continuous mode: the control period index).
+    steps: u64,
+    faults: FaultConfig,
+    wind: Option<WindField<T>>,
 }
 
 impl<T: RealField + Copy> Formation<T> {
     /// Validates `config`, sizes every buffer and evaluates all agents once at `t0` (so
     /// an initial state outside `D`, a vanishing `F`, … are reported here).
     pub fn new(config: FormationConfig<T>) -> Result<Self, FormationError> {
-        Self::with_link(config, Box::new(IdealLink))
+        Self::build(config, None)
     }
 
     /// As [`Formation::new`], with messages passed through `link` (fault injection).
+    /// The link is called sequentially for every live edge, level by level.
     pub fn with_link(
         config: FormationConfig<T>,
         link: Box<dyn Link<T> + Send>,
+    ) -> Result<Self, FormationError> {
+        Self::build(config, Some(link))
+    }
+
+    fn build(
+        config: FormationConfig<T>,
+        link: Option<Box<dyn Link<T> + Send>>,
     ) -> Result<Self, FormationError> {
         let FormationConfig {
             params,
@@ -389,6 +788,7 @@ impl<T: RealField + Copy> Formation<T> {
             method,
             control,
             t0,
+            faults,
         } = config;
         let n = graph.followers();
         let invalid = |field, reason, value: f64| FormationError::InvalidConfig {
@@ -439,39 +839,40 @@ impl<T: RealField + Copy> Formation<T> {
                 to_f64(period),
             ));
         }
+        faults.validate(&graph)?;
         let controller =
             Controller::new(params, gains, f_min).map_err(FormationError::Controller)?;
         let lambda_w = lambda_weights(&graph, &lambda)?;
         let gamma_w = gamma_weights(&lambda_w);
+        let mixer = match &faults.rotor_limits {
+            Some(r) => Some(r.mixer::<T>()?),
+            None => None,
+        };
+        let delay = faults.delay_periods;
 
         let nodes = n + 1;
-        let mut parent_start = Vec::with_capacity(nodes + 1);
-        let mut parent_list = Vec::with_capacity(graph.edge_count());
-        let mut lambda_t = Vec::with_capacity(graph.edge_count());
-        let mut gamma_t = Vec::with_capacity(graph.edge_count());
-        parent_start.push(0);
-        for i in 0..nodes {
-            parent_list.extend_from_slice(graph.parents(i));
-            lambda_t.extend(
-                lambda_w
-                    .row(i)
-                    .iter()
-                    .map(|&x| nalgebra::convert::<f64, T>(x)),
-            );
-            gamma_t.extend(
-                gamma_w
-                    .row(i)
-                    .iter()
-                    .map(|&x| nalgebra::convert::<f64, T>(x)),
-            );
-            parent_start.push(parent_list.len());
-        }
         let mut states = Vec::with_capacity(nodes);
         states.push(leader);
         states.extend_from_slice(&followers);
         let mut all_offsets = Vec::with_capacity(nodes);
         all_offsets.push(Vector3::zeros());
         all_offsets.extend_from_slice(&offsets);
+
+        // Level order: by hierarchy level, then node index (the leader alone in level 0).
+        let mut slot_node: Vec<usize> = (0..nodes).collect();
+        slot_node.sort_by_key(|&i| (graph.level(i).unwrap_or(0), i));
+        let mut slot_of = vec![0usize; nodes];
+        for (slot, &i) in slot_node.iter().enumerate() {
+            slot_of[i] = slot;
+        }
+        let mut level_start = vec![0usize; graph.level_count() + 1];
+        for &i in &slot_node {
+            let l = graph.level(i).unwrap_or(0);
+            level_start[l + 1] += 1;
+        }
+        for l in 0..graph.level_count() {
+            level_start[l + 1] += level_start[l];
+        }
 
         let blank = Message {
             state: leader,
@@ -496,25 +897,84 @@ impl<T: RealField + Copy> Formation<T> {
             thrust: T::zero(),
             torque: Vector3::zeros(),
         };
+
+        // Scheduled losses per edge `(time, slot, edge)`.
+        let mut losses = Vec::new();
+        for l in &faults.parent_loss {
+            let time = nalgebra::convert::<f64, T>(l.time);
+            for &child in graph.children(l.parent) {
+                if l.child.is_some_and(|c| c != child) {
+                    continue;
+                }
+                if let Ok(e) = graph.parents(child).binary_search(&l.parent) {
+                    losses.push((time, slot_of[child], e));
+                }
+            }
+        }
+        losses.sort_by(|a, b| {
+            a.0.partial_cmp(&b.0)
+                .unwrap_or(core::cmp::Ordering::Equal)
+                .then((a.1, a.2).cmp(&(b.1, b.2)))
+        });
+
+        let agents: Vec<Agent<T>> = slot_node
+            .iter()
+            .map(|&i| {
+                let parents = graph.parents(i);
+                let p = parents.len();
+                let to_t = |x: &f64| nalgebra::convert::<f64, T>(*x);
+                let lambda_row: Vec<T> = lambda_w.row(i).iter().map(to_t).collect();
+                let has_loss = losses.iter().any(|&(_, s, _)| s == slot_of[i]);
+                let reserve = if has_loss { p } else { 0 };
+                Agent {
+                    node: i,
+                    offset: all_offsets[i],
+                    parent_slots: parents.iter().map(|&j| slot_of[j]).collect(),
+                    inbox: vec![blank; p],
+                    lambda: lambda_row.clone(),
+                    gamma: gamma_w.row(i).iter().map(to_t).collect(),
+                    lambda_cfg: lambda_row,
+                    dropped: vec![false; reserve],
+                    degraded: false,
+                    act_edge: Vec::with_capacity(reserve),
+                    act_inbox: Vec::with_capacity(reserve),
+                    act_lambda: Vec::with_capacity(reserve),
+                    act_gamma: Vec::with_capacity(reserve),
+                    held: None,
+                    sent: blank,
+                    history: vec![blank; if delay > 0 { delay + 1 } else { 0 }],
+                    inputs: zero_inputs,
+                    output: blank_output(),
+                    vl: blank_vl,
+                    noise: NoiseSample::zero(),
+                    status: FollowerStatus {
+                        active_parents: p,
+                        ..FollowerStatus::default()
+                    },
+                }
+            })
+            .collect();
+        let events = Vec::with_capacity(losses.len() * 2);
+        let wind = faults
+            .wind
+            .as_ref()
+            .map(|w| WindField::new(w, faults.seed, nodes));
         let mut agents = Agents {
-            params,
-            controller,
+            shared: Shared {
+                params,
+                controller,
+                kinematics,
+                noise: faults.sensor_noise,
+                mixer,
+                seed: faults.seed,
+                delay,
+            },
             schedule,
             link,
-            kinematics,
-            order: graph
-                .topological_order()
-                .iter()
-                .copied()
-                .filter(|&i| i != 0)
-                .collect(),
+            agents,
+            level_start,
+            slot_of,
             offsets: all_offsets,
-            parent_start,
-            parent_list,
-            lambda: lambda_t,
-            gamma: gamma_t,
-            inbox: vec![blank; graph.edge_count()],
-            outbox: vec![blank; nodes],
             // Placeholders, all overwritten by the initial evaluation below.
             outputs: vec![blank_output(); n],
             virtual_leaders: vec![blank_vl; n],
@@ -524,9 +984,14 @@ impl<T: RealField + Copy> Formation<T> {
                 thrust_ddot: T::zero(),
                 torque: Vector3::zeros(),
             },
+            recorded: false,
+            losses,
+            next_loss: 0,
+            events,
+            parallel: false,
         };
         let mut inputs = vec![zero_inputs; nodes];
-        agents.evaluate(t0, &states, &mut inputs, true)?;
+        agents.evaluate(t0, &states, &mut inputs, true, 0)?;
         Ok(Self {
             agents,
             params: vec![params; nodes],
@@ -539,6 +1004,9 @@ impl<T: RealField + Copy> Formation<T> {
             t0,
             t: t0,
             sample: 1,
+            steps: 0,
+            faults,
+            wind,
         })
     }
 
@@ -554,21 +1022,28 @@ impl<T: RealField + Copy> Formation<T> {
             ControlMode::Continuous => {
                 let agents = &mut self.agents;
                 let mut first = true;
-                self.stepper
-                    .step(
-                        self.method,
-                        &self.params,
-                        &mut self.states,
+                let epoch = self.steps;
+                let law = |ts, st: &[VehicleState<T>], out: &mut [Inputs<T>]| {
+                    let record = first;
+                    first = false;
+                    agents.evaluate(ts, st, out, record, epoch)
+                };
+                let (method, params, states) = (self.method, &self.params, &mut self.states);
+                match &self.wind {
+                    None => self.stepper.step(method, params, states, self.t, dt, law),
+                    Some(w) => self.stepper.step_with_force(
+                        method,
+                        params,
+                        states,
                         self.t,
                         dt,
-                        |ts, st: &[VehicleState<T>], out: &mut [Inputs<T>]| {
-                            let record = first;
-                            first = false;
-                            agents.evaluate(ts, st, out, record)
-                        },
-                    )
-                    .map_err(unwrap_step)?;
+                        law,
+                        |ts, i, _: &VehicleState<T>| w.force(ts, i),
+                    ),
+                }
+                .map_err(unwrap_step)?;
                 self.t += dt;
+                self.steps += 1;
             }
             ControlMode::ZeroOrderHold { period } => {
                 let t_end = self.t + dt;
@@ -577,8 +1052,13 @@ impl<T: RealField + Copy> Formation<T> {
                 while self.t < t_end - eps {
                     if self.t >= sample_time - eps {
                         // The sample due now (the initial one was taken in `new`).
-                        self.agents
-                            .evaluate(self.t, &self.states, &mut self.inputs, true)?;
+                        self.agents.evaluate(
+                            self.t,
+                            &self.states,
+                            &mut self.inputs,
+                            true,
+                            self.sample,
+                        )?;
                         self.sample += 1;
                         sample_time = self.sample_time(period);
                     }
@@ -589,26 +1069,32 @@ impl<T: RealField + Copy> Formation<T> {
                     };
                     let held = &self.inputs;
                     let schedule = &self.agents.schedule;
-                    self.stepper
-                        .step(
-                            self.method,
-                            &self.params,
-                            &mut self.states,
+                    let law = |ts, _: &[VehicleState<T>], out: &mut [Inputs<T>]| {
+                        out.copy_from_slice(held);
+                        let li = schedule.inputs(ts);
+                        if !li.is_finite() {
+                            return Err(FormationError::LeaderInputs { t: to_f64(ts) });
+                        }
+                        if let Some(u0) = out.first_mut() {
+                            *u0 = li.inputs();
+                        }
+                        Ok(())
+                    };
+                    let (method, params, states) = (self.method, &self.params, &mut self.states);
+                    let h = stop - self.t;
+                    match &self.wind {
+                        None => self.stepper.step(method, params, states, self.t, h, law),
+                        Some(w) => self.stepper.step_with_force(
+                            method,
+                            params,
+                            states,
                             self.t,
-                            stop - self.t,
-                            |ts, _: &[VehicleState<T>], out: &mut [Inputs<T>]| {
-                                out.copy_from_slice(held);
-                                let li = schedule.inputs(ts);
-                                if !li.is_finite() {
-                                    return Err(FormationError::LeaderInputs { t: to_f64(ts) });
-                                }
-                                if let Some(u0) = out.first_mut() {
-                                    *u0 = li.inputs();
-                                }
-                                Ok(())
-                            },
-                        )
-                        .map_err(unwrap_step)?;
+                            h,
+                            law,
+                            |ts, i, _: &VehicleState<T>| w.force(ts, i),
+                        ),
+                    }
+                    .map_err(unwrap_step)?;
                     self.t = stop;
                 }
             }
@@ -682,28 +1168,72 @@ impl<T: RealField + Copy> Formation<T> {
     }
 
     /// The `γ_ij` of follower `i` (eq. (30)), aligned with `graph().parents(i)`.
+    ///
+    /// After a parent loss the dropped edges read 0 and the others the re-applied (30).
     pub fn gamma(&self, follower: usize) -> &[T] {
-        self.edge_row(&self.agents.gamma, follower)
+        self.agents
+            .agent(follower)
+            .map_or(&[][..], |a| a.gamma.as_slice())
     }
 
     /// The `λ_ij` of follower `i` (eq. (28)), aligned with `graph().parents(i)`.
+    ///
+    /// After a parent loss the dropped edges read 0 and the others the re-applied (28).
     pub fn lambda(&self, follower: usize) -> &[T] {
-        self.edge_row(&self.agents.lambda, follower)
+        self.agents
+            .agent(follower)
+            .map_or(&[][..], |a| a.lambda.as_slice())
     }
 
-    fn edge_row<'a>(&self, values: &'a [T], i: usize) -> &'a [T] {
-        match (
-            self.agents.parent_start.get(i),
-            self.agents.parent_start.get(i + 1),
-        ) {
-            (Some(&a), Some(&b)) => values.get(a..b).unwrap_or(&[]),
-            _ => &[],
+    /// The injected faults.
+    pub fn faults(&self) -> &FaultConfig {
+        &self.faults
+    }
+
+    /// Follower `i`'s fault state (`i` in `1..=n`): parents left, orphaned, saturation.
+    pub fn status(&self, follower: usize) -> Option<&FollowerStatus> {
+        if follower == 0 {
+            return None;
         }
+        self.agents.agent(follower).map(|a| &a.status)
+    }
+
+    /// True when follower `i` has lost all its parents (it then hovers at its last
+    /// reference, see [`crate::faults`]).
+    pub fn orphaned(&self, follower: usize) -> bool {
+        self.status(follower)
+            .is_some_and(|s| s.orphaned_at.is_some())
+    }
+
+    /// Every fault event so far (parents dropped, followers orphaned), in order.
+    pub fn events(&self) -> &[FaultEvent] {
+        &self.agents.events
+    }
+
+    /// The wind force on `vehicle` (0 the leader) at time `t`, N (zero without wind).
+    pub fn wind_force(&self, t: T, vehicle: usize) -> Vector3<T> {
+        self.wind
+            .as_ref()
+            .map_or_else(Vector3::zeros, |w| w.force(t, vehicle))
+    }
+
+    /// Evaluates the followers of each hierarchy level in parallel (rayon's global
+    /// pool) when `on`. Results are bit-identical to the sequential evaluation: the
+    /// followers of a level only read their parents' messages, and every fault draw is
+    /// keyed by vehicle and period.
+    #[cfg(feature = "parallel")]
+    pub fn set_parallel(&mut self, on: bool) {
+        self.agents.parallel = on;
+    }
+
+    /// Whether levels are evaluated in parallel.
+    pub fn parallel(&self) -> bool {
+        self.agents.parallel
     }
 
     /// The kinematics mode.
     pub fn kinematics(&self) -> KinematicsMode {
-        self.agents.kinematics
+        self.agents.shared.kinematics
     }
 
     /// The integrator.
@@ -718,7 +1248,7 @@ impl<T: RealField + Copy> Formation<T> {
 
     /// The shared vehicle parameters.
     pub fn params(&self) -> &VehicleParams<T> {
-        &self.agents.params
+        &self.agents.shared.params
     }
 }
 

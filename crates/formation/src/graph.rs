@@ -8,6 +8,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::rng::SplitMix64;
+
 /// One edge of the graph: `child` receives from `parent`, with `a_{child,parent} = weight > 0`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Edge {
@@ -362,26 +364,6 @@ fn find_cycle(remaining: &[usize], parent_start: &[usize], parent_list: &[usize]
     let mut cycle = walk.split_off(seen.get(node).copied().unwrap_or(0));
     cycle.reverse();
     cycle
-}
-
-/// A small deterministic pseudo-random generator (SplitMix64) for graph generation, so
-/// sweeps and benchmarks are reproducible without a `rand` dependency.
-#[derive(Debug, Clone)]
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `0..n` (`n > 0`); the modulo bias is irrelevant for graph generation.
-    fn below(&mut self, n: usize) -> usize {
-        (self.next_u64() % (n as u64)) as usize
-    }
 }
 
 /// A seeded random layered DAG (Fig. 3) for tests, sweeps and benchmarks.

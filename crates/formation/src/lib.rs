@@ -7,12 +7,17 @@
 //! `−R e₃`, body-frame `ω` and `τ`, SI units.
 #![warn(missing_docs)]
 
+pub mod faults;
 pub mod formation;
 pub mod graph;
 pub mod message;
+mod rng;
 pub mod virtual_leader;
 pub mod weights;
 
+pub use faults::{
+    FaultConfig, FaultError, FaultEvent, FollowerStatus, ParentLoss, RotorLimits, SensorNoise, Wind,
+};
 pub use formation::{
     ControlMode, Formation, FormationConfig, FormationError, IdealLink, Link, hover_leader,
 };

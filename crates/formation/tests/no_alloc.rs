@@ -9,7 +9,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use nalgebra::Vector3;
 use vtol_control::Gains;
 use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
-use vtol_formation::{ControlMode, Formation, FormationConfig, KinematicsMode, layered};
+use vtol_formation::{
+    ControlMode, FaultConfig, Formation, FormationConfig, KinematicsMode, ParentLoss, RotorLimits,
+    SensorNoise, Wind, layered,
+};
 use vtol_so3::exp;
 
 struct Counting;
@@ -45,7 +48,11 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-fn formation(kinematics: KinematicsMode, control: ControlMode<f64>) -> Formation<f64> {
+fn formation(
+    kinematics: KinematicsMode,
+    control: ControlMode<f64>,
+    faults: FaultConfig,
+) -> Formation<f64> {
     let params = VehicleParams::paper();
     let graph = layered(12, 3, 3, 42).unwrap();
     let offsets: Vec<_> = (0..12)
@@ -75,7 +82,46 @@ fn formation(kinematics: KinematicsMode, control: ControlMode<f64>) -> Formation
     );
     cfg.kinematics = kinematics;
     cfg.control = control;
+    cfg.faults = faults;
     Formation::new(cfg).unwrap()
+}
+
+/// Every fault on, with parent losses (one leaving an orphan) inside the counted window.
+fn all_faults() -> FaultConfig {
+    FaultConfig {
+        seed: 3,
+        sensor_noise: Some(SensorNoise {
+            position: 0.01,
+            velocity: 0.01,
+            attitude: 0.001,
+            angular_velocity: 0.001,
+        }),
+        rotor_limits: Some(RotorLimits {
+            arm_length: 0.25,
+            torque_coefficient: 0.016,
+            thrust_coefficient: 8.5e-6,
+            min_thrust: 0.0,
+            max_thrust: 30.0,
+        }),
+        wind: Some(Wind {
+            constant: [0.3, 0.0, 0.0],
+            gust_amplitude: 0.3,
+            ..Wind::default()
+        }),
+        delay_periods: 3,
+        parent_loss: vec![
+            ParentLoss {
+                parent: 0,
+                time: 0.5,
+                child: None,
+            },
+            ParentLoss {
+                parent: 4,
+                time: 1.0,
+                child: None,
+            },
+        ],
+    }
 }
 
 #[test]
@@ -91,23 +137,36 @@ fn formation_step_does_not_allocate() {
             ControlMode::Continuous,
             ControlMode::ZeroOrderHold { period: 0.013 },
         ] {
-            let mut f = formation(kinematics, control);
-            // Warm-up.
-            for _ in 0..10 {
-                f.step(0.005).unwrap();
+            for (faults, parallel) in [
+                (FaultConfig::default(), false),
+                (all_faults(), false),
+                (all_faults(), true),
+            ] {
+                let mut f = formation(kinematics, control, faults.clone());
+                #[cfg(feature = "parallel")]
+                f.set_parallel(parallel);
+                #[cfg(not(feature = "parallel"))]
+                let _ = parallel;
+                // Warm-up.
+                for _ in 0..10 {
+                    f.step(0.005).unwrap();
+                }
+                let before = ALLOCATIONS.load(Ordering::SeqCst);
+                COUNTING.with(|c| c.set(true));
+                let mut ok = true;
+                for _ in 0..500 {
+                    ok &= f.step(0.005).is_ok();
+                }
+                COUNTING.with(|c| c.set(false));
+                let after = ALLOCATIONS.load(Ordering::SeqCst);
+                assert!(ok, "every step succeeded");
+                assert_eq!(after - before, 0, "{kinematics:?} {control:?}");
+                // The steps did something (guards against a vacuous loop).
+                assert!((f.time() - 2.55).abs() < 1e-9);
+                if !faults.is_off() {
+                    assert!(f.orphaned(1), "the loss happened inside the window");
+                }
             }
-            let before = ALLOCATIONS.load(Ordering::SeqCst);
-            COUNTING.with(|c| c.set(true));
-            let mut ok = true;
-            for _ in 0..500 {
-                ok &= f.step(0.005).is_ok();
-            }
-            COUNTING.with(|c| c.set(false));
-            let after = ALLOCATIONS.load(Ordering::SeqCst);
-            assert!(ok, "every step succeeded");
-            assert_eq!(after - before, 0, "{kinematics:?} {control:?}");
-            // The steps did something (guards against a vacuous loop).
-            assert!((f.time() - 2.55).abs() < 1e-9);
         }
     }
 }

@@ -21,7 +21,7 @@ use nalgebra::{RealField, SVector, Vector3};
 use vtol_so3::{all_finite, exp, right_jacobian_inv, to_f64};
 
 use crate::error::{DynamicsError, StepError};
-use crate::model::{Inputs, VehicleParams, VehicleState, rhs};
+use crate::model::{Inputs, VehicleParams, VehicleState, rhs, rhs_with_force};
 
 pub use adaptive::{AdaptiveSolution, AdaptiveStep, AdaptiveStepper};
 #[cfg(feature = "alloc")]
@@ -148,8 +148,12 @@ fn tangent<T: RealField + Copy>(
     state: &VehicleState<T>,
     theta: &Vector3<T>,
     inputs: &Inputs<T>,
+    force: Option<&Vector3<T>>,
 ) -> Tangent<T> {
-    let d = rhs(params, state, inputs);
+    let d = match force {
+        Some(f) => rhs_with_force(params, state, inputs, f),
+        None => rhs(params, state, inputs),
+    };
     let theta_dot = if theta.iter().all(|x| x.is_zero()) {
         d.body_rate
     } else {
@@ -181,11 +185,21 @@ fn combine<T: RealField + Copy, const W: usize>(
     z
 }
 
+/// No external force: [`run_stages`] then uses the plain [`rhs`].
+pub(crate) fn no_force<T: RealField + Copy>(
+    _: T,
+    _: usize,
+    _: &VehicleState<T>,
+) -> Option<Vector3<T>> {
+    None
+}
+
 /// Runs the stages of `tab` for `n` coupled vehicles. `ks[i]` receives vehicle `i`'s
-/// stage rates; `stage` and `inputs` are scratch of length `n`. The caller has checked
-/// `dt`, `t`, the start states and all slice lengths.
+/// stage rates; `stage` and `inputs` are scratch of length `n`. `force(t, i, state)` is
+/// an optional external force on vehicle `i` (`None`: the plain [`rhs`]). The caller has
+/// checked `dt`, `t`, the start states and all slice lengths.
 #[allow(clippy::too_many_arguments)]
-fn run_stages<T, E, C, const W: usize>(
+fn run_stages<T, E, C, F, const W: usize>(
     tab: &Tableau<W>,
     params: &[VehicleParams<T>],
     start: &[VehicleState<T>],
@@ -195,29 +209,42 @@ fn run_stages<T, E, C, const W: usize>(
     stage: &mut [VehicleState<T>],
     inputs: &mut [Inputs<T>],
     control: &mut C,
+    force: &mut F,
 ) -> Result<(), StepError<E>>
 where
     T: RealField + Copy,
     C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
+    F: FnMut(T, usize, &VehicleState<T>) -> Option<Vector3<T>>,
 {
     for s in 0..tab.stages {
         let (row, cs) = (&tab.a[s], tab.c[s]);
         for ((st, x0), ki) in stage.iter_mut().zip(start).zip(ks.iter()) {
             *st = apply(x0, &combine(row, ki, s, dt));
         }
-        control(t + dt * k::<T>(cs), stage, inputs).map_err(StepError::Control)?;
+        let ts = t + dt * k::<T>(cs);
+        control(ts, stage, inputs).map_err(StepError::Control)?;
         for (i, u) in inputs.iter().enumerate() {
             check_inputs(u).map_err(|what| DynamicsError::VehicleNonFinite { vehicle: i, what })?;
         }
-        for (((ki, p), st), u) in ks
+        for (i, (((ki, p), st), u)) in ks
             .iter_mut()
             .zip(params)
             .zip(stage.iter())
             .zip(inputs.iter())
+            .enumerate()
         {
             // Θ of this stage again (cheaper than a scratch buffer per vehicle).
             let theta: Vector3<T> = combine(row, ki, s, dt).fixed_rows::<3>(0).into_owned();
-            ki[s] = tangent(p, st, &theta, u);
+            let f = force(ts, i, st);
+            if let Some(f) = &f
+                && !all_finite(f)
+            {
+                return Err(StepError::Dynamics(DynamicsError::VehicleNonFinite {
+                    vehicle: i,
+                    what: "external force",
+                }));
+            }
+            ki[s] = tangent(p, st, &theta, u, f.as_ref());
         }
     }
     Ok(())
@@ -265,6 +292,7 @@ where
         &mut stage,
         &mut inputs,
         &mut multi,
+        &mut no_force,
     )
     .map_err(|e| match e {
         StepError::Dynamics(DynamicsError::VehicleNonFinite { what, .. }) => {

@@ -9,7 +9,8 @@ use core::convert::Infallible;
 use nalgebra::{RealField, Rotation3, Vector3};
 
 use super::{
-    Method, Tangent, apply, check_dt, check_inputs, check_state, check_t, combine, run_stages,
+    Method, Tangent, apply, check_dt, check_inputs, check_state, check_t, combine, no_force,
+    run_stages,
 };
 use crate::error::{DynamicsError, StepError};
 use crate::model::{Inputs, VehicleParams, VehicleState};
@@ -78,6 +79,49 @@ impl<T: RealField + Copy> MultiStepper<T> {
     where
         C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
     {
+        self.advance(method, params, states, t, dt, &mut inputs, &mut no_force)
+    }
+
+    /// [`MultiStepper::step`] with an external inertial force on every vehicle's centre
+    /// of mass (wind, a tether, …): at every stage, vehicle `i`'s translational dynamics
+    /// use `vtol_dynamics::rhs_with_force` with `force(t_stage, i, stage_state)` (N). The
+    /// force must be a smooth function of time and state for the method's order to hold.
+    ///
+    /// Errors: as [`MultiStepper::step`], plus a non-finite force (naming the vehicle).
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_with_force<E, C, F>(
+        &mut self,
+        method: Method,
+        params: &[VehicleParams<T>],
+        states: &mut [VehicleState<T>],
+        t: T,
+        dt: T,
+        mut inputs: C,
+        mut force: F,
+    ) -> Result<(), StepError<E>>
+    where
+        C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
+        F: FnMut(T, usize, &VehicleState<T>) -> Vector3<T>,
+    {
+        let mut some = |t: T, i: usize, s: &VehicleState<T>| Some(force(t, i, s));
+        self.advance(method, params, states, t, dt, &mut inputs, &mut some)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn advance<E, C, F>(
+        &mut self,
+        method: Method,
+        params: &[VehicleParams<T>],
+        states: &mut [VehicleState<T>],
+        t: T,
+        dt: T,
+        inputs: &mut C,
+        force: &mut F,
+    ) -> Result<(), StepError<E>>
+    where
+        C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
+        F: FnMut(T, usize, &VehicleState<T>) -> Option<Vector3<T>>,
+    {
         self.check_len("params", params.len())?;
         self.check_len("states", states.len())?;
         check_dt(dt)?;
@@ -95,7 +139,8 @@ impl<T: RealField + Copy> MultiStepper<T> {
             &mut self.ks,
             &mut self.stage,
             &mut self.inputs,
-            &mut inputs,
+            inputs,
+            force,
         )?;
         // Final combination into the stage buffer; commit only if every vehicle is finite.
         for (vehicle, ((st, x0), ki)) in self

@@ -1,0 +1,102 @@
+//! Scale study (issue 7): layered DAGs of 10 … 10 000 followers (5 levels, up to 3
+//! parents), RK4 at a 10 ms step with continuous control (4 evaluations of Algorithm 1
+//! per step). Prints vehicle-steps per second, the real-time factor (simulated time /
+//! wall time) and the cost per follower-step, single-threaded and with the followers of
+//! each hierarchy level evaluated in parallel (rayon, `Formation::set_parallel`).
+//!
+//! Run: `cargo run --release --example swarm_scale`.
+
+use std::time::Instant;
+
+use nalgebra::Vector3;
+use vtol::control::Gains;
+use vtol::dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
+use vtol::formation::{Formation, FormationConfig, layered};
+use vtol::so3::exp;
+
+const DT: f64 = 0.01;
+
+fn formation(n: usize) -> Formation<f64> {
+    let width = n.div_ceil(5).max(1);
+    let graph = layered(n, width, 3, 2018).expect("valid layout");
+    let side = (n as f64).sqrt().ceil() as usize;
+    let offsets: Vec<_> = (0..n)
+        .map(|k| Vector3::new((k % side) as f64 * 5.0, (k / side) as f64 * 5.0, -10.0))
+        .collect();
+    let followers: Vec<_> = offsets
+        .iter()
+        .map(|d| {
+            VehicleState::at_rest(
+                d + Vector3::new(1.0, -1.0, 2.0),
+                exp(&Vector3::new(0.1, 0.1, 0.2)),
+            )
+        })
+        .collect();
+    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
+    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
+    let cfg = FormationConfig::new(
+        VehicleParams::paper(),
+        Gains::paper(),
+        43.3,
+        leader,
+        Box::new(SinusoidalTorque::paper()),
+        graph,
+        followers,
+        offsets,
+    );
+    Formation::new(cfg).expect("valid formation")
+}
+
+/// Wall seconds per step, over enough steps for ~1 s of measurement.
+fn time_steps(f: &mut Formation<f64>) -> f64 {
+    for _ in 0..3 {
+        f.step(DT).expect("step");
+    }
+    let n = f.followers().max(1);
+    let steps = (200_000 / n).clamp(20, 2000);
+    let start = Instant::now();
+    for _ in 0..steps {
+        f.step(DT).expect("step");
+    }
+    start.elapsed().as_secs_f64() / steps as f64
+}
+
+fn main() {
+    println!(
+        "RK4, dt = {DT} s, continuous control; {} rayon threads",
+        rayon_threads()
+    );
+    println!(
+        "{:>7} {:>7} | {:>10} {:>12} {:>8} {:>9} | {:>10} {:>12} {:>8} {:>9} {:>7}",
+        "n",
+        "levels",
+        "seq ms/st",
+        "veh-steps/s",
+        "RT x",
+        "us/fol",
+        "par ms/st",
+        "veh-steps/s",
+        "RT x",
+        "us/fol",
+        "speedup"
+    );
+    for n in [10usize, 100, 1000, 10_000] {
+        let mut seq = formation(n);
+        let levels = seq.graph().level_count() - 1;
+        let ts = time_steps(&mut seq);
+        let mut par = formation(n);
+        par.set_parallel(true);
+        let tp = time_steps(&mut par);
+        let row = |t: f64| (t * 1e3, n as f64 / t, DT / t, t * 1e6 / n as f64);
+        let (a, b, c, d) = row(ts);
+        let (e, g, h, k) = row(tp);
+        println!(
+            "{n:>7} {levels:>7} | {a:>10.3} {b:>12.0} {c:>8.2} {d:>9.3} | {e:>10.3} {g:>12.0} {h:>8.2} {k:>9.3} {:>7.2}",
+            ts / tp
+        );
+    }
+}
+
+fn rayon_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
