@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod faults;
 pub mod log;
 pub mod output;
 pub mod pipeline;
@@ -14,6 +15,7 @@ pub mod plot;
 pub mod runner;
 pub mod scenario;
 pub mod summary;
+pub mod sweep;
 
 pub use error::{OutputError, RunError, ScenarioError};
 pub use log::{Log, LogRow};
@@ -21,3 +23,4 @@ pub use pipeline::{Job, SimError, run_scenario_text};
 pub use runner::{Progress, Run, run, run_with_progress};
 pub use scenario::Scenario;
 pub use summary::{FollowerSummary, Summary};
+pub use sweep::{SweepPlan, SweepSummary};

@@ -82,6 +82,7 @@ fn build_error(s: &Scenario, e: FormationError) -> ScenarioError {
         ),
         FormationError::Controller(_) => ScenarioError::invalid("gains", &e.to_string()),
         FormationError::Weights(_) => ScenarioError::invalid("graph", &e.to_string()),
+        FormationError::Faults(f) => crate::faults::fault_error(f),
         FormationError::VanishingVirtualControl { follower, .. }
         | FormationError::VirtualLeader { follower, .. }
         | FormationError::Control { follower, .. } => {
@@ -91,18 +92,24 @@ fn build_error(s: &Scenario, e: FormationError) -> ScenarioError {
     }
 }
 
-/// Builds the formation of a (validated) scenario and checks the initial attitude errors
-/// against Lemma 4's domain `D` (with the margin [`DOMAIN_MARGIN`]).
-pub fn build(s: &Scenario) -> Result<Formation<f64>, ScenarioError> {
-    let params = s.vehicle.params()?;
-    let (graph, lambda) = s.graph()?;
-    let leader = s.leader.initial_state()?;
-    let followers = s
-        .followers
+/// The initial states of the scenario's followers, in index order.
+pub fn follower_states(s: &Scenario) -> Result<Vec<VehicleState<f64>>, ScenarioError> {
+    s.followers
         .iter()
         .enumerate()
         .map(|(k, f)| f.initial_state(k))
-        .collect::<Result<Vec<VehicleState<f64>>, _>>()?;
+        .collect()
+}
+
+/// The formation configuration (Algorithm 1's inputs) of a scenario whose followers start
+/// from `followers` instead of the scenario's own initial states (a sweep sample).
+pub fn config_with(
+    s: &Scenario,
+    followers: Vec<VehicleState<f64>>,
+) -> Result<FormationConfig<f64>, ScenarioError> {
+    let params = s.vehicle.params()?;
+    let (graph, lambda) = s.graph()?;
+    let leader = s.leader.initial_state()?;
     let offsets = s.followers.iter().map(scenario::Follower::offset).collect();
     let g = &s.gains;
     let gains = Gains {
@@ -136,7 +143,33 @@ pub fn build(s: &Scenario) -> Result<Formation<f64>, ScenarioError> {
             period: 1.0 / rate_hz,
         },
     };
-    let formation = Formation::new(config).map_err(|e| build_error(s, e))?;
+    config.faults = s
+        .faults
+        .as_ref()
+        .map(crate::faults::FaultsSpec::config)
+        .unwrap_or_default();
+    Ok(config)
+}
+
+/// Builds the formation of a (validated) scenario and checks the initial attitude errors
+/// against Lemma 4's domain `D` (with the margin [`DOMAIN_MARGIN`]).
+pub fn build(s: &Scenario) -> Result<Formation<f64>, ScenarioError> {
+    build_with(s, follower_states(s)?)
+}
+
+/// As [`build`], with the followers starting from `followers`.
+pub fn build_with(
+    s: &Scenario,
+    followers: Vec<VehicleState<f64>>,
+) -> Result<Formation<f64>, ScenarioError> {
+    let formation = Formation::new(config_with(s, followers)?).map_err(|e| build_error(s, e))?;
+    check_domain(&formation)?;
+    Ok(formation)
+}
+
+/// Checks every follower's `E(0) = R_c(0)ᵀR(0)` against Lemma 4's `D = {tr E > −1}` with
+/// the margin [`DOMAIN_MARGIN`] (the formation has evaluated its control law at `t0`).
+pub fn check_domain(formation: &Formation<f64>) -> Result<(), ScenarioError> {
     for (k, out) in formation.outputs().iter().enumerate() {
         let trace = out.diagnostics.attitude_error.matrix().trace();
         if !trace.is_finite() || 1.0 + trace <= DOMAIN_MARGIN {
@@ -150,7 +183,7 @@ pub fn build(s: &Scenario) -> Result<Formation<f64>, ScenarioError> {
             ));
         }
     }
-    Ok(formation)
+    Ok(())
 }
 
 fn arr(v: &Vector3<f64>) -> [f64; 3] {
@@ -199,6 +232,26 @@ fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>
     }
 }
 
+/// Copies the formation's fault state into the summary: each follower's orphan time and
+/// rotor saturation count, the fault events, and one error line per orphaned follower.
+fn report_faults(formation: &Formation<f64>, summary: &mut Summary) {
+    summary.fault_events = formation.events().to_vec();
+    for f in &mut summary.followers {
+        let Some(status) = formation.status(f.id) else {
+            continue;
+        };
+        f.orphaned_at_s = status.orphaned_at;
+        f.rotor_saturated_periods = status.saturated_periods;
+        if let Some(t) = status.orphaned_at {
+            summary.errors.push(format!(
+                "follower {} orphaned at t = {t} s: every parent stopped publishing; it held \
+                 its last reference from then on",
+                f.id
+            ));
+        }
+    }
+}
+
 /// Runs `s` to the end.
 pub fn run(s: &Scenario) -> Result<Run, RunError> {
     run_with_progress(s, &mut |_| true)
@@ -211,7 +264,16 @@ pub fn run_with_progress(
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Run, RunError> {
     s.validate()?;
-    let mut formation = build(s)?;
+    simulate(s, build(s)?, progress)
+}
+
+/// Runs a formation built from `s` (by [`build`] or [`build_with`]) over the scenario's
+/// horizon, as [`run_with_progress`] does, without validating `s` again.
+pub fn simulate(
+    s: &Scenario,
+    mut formation: Formation<f64>,
+    progress: &mut dyn FnMut(Progress) -> bool,
+) -> Result<Run, RunError> {
     let sim = &s.simulation;
     let dt = sim.integrator.step_s;
     let steps = sim.steps();
@@ -287,6 +349,7 @@ pub fn run_with_progress(
         thrust_band_n: band,
         wall_time_s: wall,
     };
-    let summary = summarise(&log, &ctx, &extrema);
+    let mut summary = summarise(&log, &ctx, &extrema);
+    report_faults(&formation, &mut summary);
     Ok(Run { log, summary })
 }

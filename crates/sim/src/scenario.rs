@@ -15,6 +15,8 @@ use vtol_dynamics::{VehicleParams, VehicleState};
 use vtol_formation::{Graph, GraphError, LambdaConfig, lambda_weights};
 
 use crate::error::ScenarioError;
+pub use crate::faults::FaultsSpec;
+pub use crate::sweep::spec::SweepSpec;
 
 /// A complete simulation scenario (one TOML file).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -40,6 +42,14 @@ pub struct Scenario {
     /// Which files and figures a run writes.
     #[serde(default)]
     pub output: Output,
+    /// Ranges of a Monte Carlo sweep (`vtol-sim sweep`); ignored by `vtol-sim run`.
+    /// Absent: [`SweepSpec::default`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepSpec>,
+    /// Faults and disturbances (sensor noise, rotor limits, wind, message delay, parent
+    /// loss), each off by default. Absent: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub faults: Option<FaultsSpec>,
 }
 
 /// Mass, inertia and gravity (SI units).
@@ -546,8 +556,14 @@ impl Scenario {
             }
             f.initial_state(k)?;
         }
-        self.graph()?;
+        let (graph, _) = self.graph()?;
+        if let Some(faults) = &self.faults {
+            faults.validate(&graph)?;
+        }
         self.validate_simulation()?;
+        if let Some(sweep) = &self.sweep {
+            sweep.validate()?;
+        }
         // Lemma 4: E(0) = R_c(0)ᵀ R(0) must lie in D = {tr E > −1}. R_c(0) depends on the
         // whole initial configuration, so build the formation (one evaluation at t = 0).
         crate::runner::build(self)?;

@@ -45,6 +45,17 @@ pub struct FollowerSummary {
     pub min_upper_thrust_margin_n: f64,
     /// The last time either bound (21) or (22) was crossed, s; `None` if never.
     pub last_thrust_bound_violation_s: Option<f64>,
+    /// When the follower lost its last parent (a parent-loss fault), s; it then held its
+    /// last reference. `None`: never orphaned.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orphaned_at_s: Option<f64>,
+    /// Control periods in which a rotor saturated (rotor-limit fault).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub rotor_saturated_periods: u64,
+}
+
+fn is_zero(x: &u64) -> bool {
+    *x == 0
 }
 
 /// Extremes of one follower's inputs, tracked at every integrator step by the runner
@@ -126,9 +137,24 @@ pub struct Summary {
     pub wall_time_s: f64,
     /// Per follower, in index order.
     pub followers: Vec<FollowerSummary>,
+    /// Fault events in order (parents dropped, followers orphaned).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub fault_events: Vec<vtol_formation::FaultEvent>,
+    /// Problems of the run that did not stop it (an orphaned follower), one line each.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub errors: Vec<String>,
 }
 
 impl Summary {
+    /// The followers left without a parent (orphaned), in index order.
+    pub fn orphans(&self) -> Vec<usize> {
+        self.followers
+            .iter()
+            .filter(|f| f.orphaned_at_s.is_some())
+            .map(|f| f.id)
+            .collect()
+    }
+
     /// True when every follower met the convergence criterion.
     pub fn all_converged(&self) -> bool {
         self.followers
@@ -178,6 +204,9 @@ impl Summary {
                 f.min_thrust_margin_n,
                 if f.heading_fallback_used { "yes" } else { "no" }
             );
+        }
+        for e in &self.errors {
+            let _ = writeln!(out, "error: {e}");
         }
         out
     }
@@ -241,6 +270,8 @@ pub fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtrema]) -
                 min_thrust_margin_n: x.min_lower_margin,
                 min_upper_thrust_margin_n: x.min_upper_margin,
                 last_thrust_bound_violation_s: x.last_violation,
+                orphaned_at_s: None,
+                rotor_saturated_periods: 0,
             }
         })
         .collect();
@@ -255,6 +286,8 @@ pub fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtrema]) -
         thrust_band_n: ctx.thrust_band_n,
         wall_time_s: ctx.wall_time_s,
         followers,
+        fault_events: Vec::new(),
+        errors: Vec::new(),
     }
 }
 

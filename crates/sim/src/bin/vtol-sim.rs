@@ -4,6 +4,10 @@
 //! vtol-sim run scenarios/paper_formation.toml [--out DIR]
 //! vtol-sim validate scenarios/paper_formation.toml
 //! vtol-sim plot out/paper_formation
+//! vtol-sim sweep scenarios/paper_formation.toml --samples 64 --seed 1 [--threads K]
+//!     [--shard K/N] [--out DIR]
+//! vtol-sim merge out/a out/b ... --out DIR
+//! vtol-sim sample out/paper_formation-sweep/scenario.toml --seed 1 --index 53
 //! ```
 //! Bad input exits with status 2 and one line on stderr naming the field and the reason;
 //! a failed run or write exits with status 1. Nothing is written unless the run succeeded.
@@ -17,6 +21,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use vtol_sim::output::{LOG_FILE, SCENARIO_FILE};
 use vtol_sim::plot::{FIGURE_SIZE, draw_figure_sized};
 use vtol_sim::scenario::FigureKind;
+use vtol_sim::sweep::{self, AttitudeSampling, Shard, SweepError, SweepPlan};
 use vtol_sim::{Log, Progress, Scenario, run_scenario_text};
 
 #[derive(Parser)]
@@ -62,6 +67,77 @@ enum Command {
         #[arg(long)]
         to: Option<PathBuf>,
     },
+    /// Monte Carlo sweep: run N samples drawn around the scenario (ranges from its
+    /// `[sweep]` table, overridden by the flags below) and write samples.csv, sweep.json
+    /// and figures.
+    Sweep {
+        /// The scenario file (TOML).
+        scenario: PathBuf,
+        /// Samples in the whole sweep.
+        #[arg(long)]
+        samples: usize,
+        /// Seed: sample i draws from a generator keyed by (seed, i) only.
+        #[arg(long)]
+        seed: u64,
+        /// Worker threads (default: one per core); results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run only shard K of N (1-based, contiguous blocks of samples); combine the
+        /// shard folders with `vtol-sim merge`.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Output folder (default: out/<name>-sweep, or out/<name>-sweep-K-of-N).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Half-width of the position box on every axis, m (overrides sweep.position_box_m).
+        #[arg(long)]
+        position_box: Option<f64>,
+        /// Velocity range ±, m/s (overrides sweep.velocity_range_m_s).
+        #[arg(long)]
+        velocity_range: Option<f64>,
+        /// Body-rate range ±, rad/s (overrides sweep.angular_velocity_range_rad_s).
+        #[arg(long)]
+        rate_range: Option<f64>,
+        /// Margin to the boundary of D, degrees (overrides sweep.attitude_margin_deg).
+        #[arg(long)]
+        attitude_margin: Option<f64>,
+        /// Keep the scenario's attitudes instead of drawing them (sweep.attitude = "nominal").
+        #[arg(long)]
+        nominal_attitude: bool,
+    },
+    /// Re-run one sample of a sweep with its full log, summary and figures (give the
+    /// sweep folder's scenario.toml, which holds the ranges the sweep used).
+    Sample {
+        /// The scenario file (TOML), e.g. out/<name>-sweep/scenario.toml.
+        scenario: PathBuf,
+        /// The sweep's seed.
+        #[arg(long)]
+        seed: u64,
+        /// The sample's index.
+        #[arg(long)]
+        index: usize,
+        /// Output folder (default: out/<name>-sample-<index>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Merge the folders of every shard of one sweep into the unsharded result.
+    Merge {
+        /// The shard folders (each written by `vtol-sim sweep --shard K/N`).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
+/// The flags of `sweep` that override the scenario's `[sweep]` table.
+struct Overrides {
+    position_box: Option<f64>,
+    velocity_range: Option<f64>,
+    rate_range: Option<f64>,
+    attitude_margin: Option<f64>,
+    nominal_attitude: bool,
 }
 
 /// A failure: a one-line message and the exit status.
@@ -95,6 +171,44 @@ fn main() -> ExitCode {
             size,
             to,
         } => plot(run_dir, figures, size.as_deref(), to.as_deref(), cli.quiet),
+        Command::Sweep {
+            scenario,
+            samples,
+            seed,
+            threads,
+            shard,
+            out,
+            position_box,
+            velocity_range,
+            rate_range,
+            attitude_margin,
+            nominal_attitude,
+        } => {
+            let overrides = Overrides {
+                position_box: *position_box,
+                velocity_range: *velocity_range,
+                rate_range: *rate_range,
+                attitude_margin: *attitude_margin,
+                nominal_attitude: *nominal_attitude,
+            };
+            sweep(
+                scenario,
+                *samples,
+                *seed,
+                *threads,
+                shard.as_deref(),
+                out.as_deref(),
+                &overrides,
+                cli.quiet,
+            )
+        }
+        Command::Merge { shards, out } => merge(shards, out, cli.quiet),
+        Command::Sample {
+            scenario,
+            seed,
+            index,
+            out,
+        } => sample(scenario, *seed, *index, out.as_deref(), cli.quiet),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -224,6 +338,135 @@ fn plot(
     }
     if !quiet {
         println!("wrote {count} figures to {}", target.display());
+    }
+    Ok(())
+}
+
+fn sweep_failure(e: SweepError) -> Failure {
+    if e.is_bad_input() {
+        bad_input(e)
+    } else {
+        failed(e)
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sweep(
+    path: &Path,
+    samples: usize,
+    seed: u64,
+    threads: Option<usize>,
+    shard: Option<&str>,
+    out: Option<&Path>,
+    o: &Overrides,
+    quiet: bool,
+) -> Result<(), Failure> {
+    let shard = shard
+        .map(Shard::parse)
+        .transpose()
+        .map_err(bad_input)?
+        .unwrap_or(Shard::WHOLE);
+    if threads == Some(0) {
+        return Err(bad_input(
+            "--threads 0: at least one worker thread is needed",
+        ));
+    }
+    let mut s =
+        Scenario::from_file(path).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    let mut spec = s.sweep.clone().unwrap_or_default();
+    if let Some(h) = o.position_box {
+        spec.position_box_m = [h; 3];
+    }
+    if let Some(v) = o.velocity_range {
+        spec.velocity_range_m_s = v;
+    }
+    if let Some(w) = o.rate_range {
+        spec.angular_velocity_range_rad_s = w;
+    }
+    if let Some(m) = o.attitude_margin {
+        spec.attitude_margin_deg = m;
+    }
+    if o.nominal_attitude {
+        spec.attitude = AttitudeSampling::Nominal;
+    }
+    s.sweep = Some(spec);
+    let plan = SweepPlan::new(s, seed, samples, shard)
+        .map_err(sweep_failure)
+        .map_err(|f| bad_input(format!("{}: {}", path.display(), f.message)))?;
+    let dir = out.map_or_else(
+        || {
+            let name = if shard == Shard::WHOLE {
+                format!("{}-sweep", plan.scenario.name)
+            } else {
+                format!(
+                    "{}-sweep-{}-of-{}",
+                    plan.scenario.name, shard.index, shard.count
+                )
+            };
+            Path::new("out").join(name)
+        },
+        Path::to_path_buf,
+    );
+    let range = plan.range();
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        let b = ProgressBar::new(range.len() as u64);
+        if let Ok(style) = ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} samples, eta {eta}",
+        ) {
+            b.set_style(style);
+        }
+        b
+    };
+    let started = Instant::now();
+    let result = sweep::run_sweep(&plan, threads, &|_| bar.inc(1));
+    bar.finish_and_clear();
+    let outcomes = result.map_err(sweep_failure)?;
+    let wall = started.elapsed().as_secs_f64();
+    let summary = sweep::summarise(&plan, &outcomes);
+    let files = sweep::write(&dir, &plan, &outcomes, &summary).map_err(sweep_failure)?;
+    if !quiet {
+        print!("{}", summary.text());
+        println!(
+            "wall time {wall:.2} s ({:.3} s per sample); wrote {} files to {}",
+            wall / range.len().max(1) as f64,
+            files.len(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+fn merge(shards: &[PathBuf], out: &Path, quiet: bool) -> Result<(), Failure> {
+    let (summary, files) = sweep::merge_dirs(shards, out).map_err(sweep_failure)?;
+    if !quiet {
+        print!("{}", summary.text());
+        println!("wrote {} files to {}", files.len(), out.display());
+    }
+    Ok(())
+}
+
+fn sample(
+    path: &Path,
+    seed: u64,
+    index: usize,
+    out: Option<&Path>,
+    quiet: bool,
+) -> Result<(), Failure> {
+    let s = Scenario::from_file(path).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    let spec = s.sweep.clone().unwrap_or_default();
+    let (scenario, run) = sweep::sample::replay(&s, &spec, seed, index)
+        .map_err(|e| failed(format!("sample {index}: {e}")))?;
+    let dir = out.map_or_else(
+        || Path::new("out").join(format!("{}-sample-{index}", s.name)),
+        Path::to_path_buf,
+    );
+    let written =
+        vtol_sim::output::write_run(&dir, &scenario, &run.log, &run.summary).map_err(failed)?;
+    if !quiet {
+        print!("{}", run.summary.table());
+        println!("wrote {} files to {}", written.files.len(), dir.display());
     }
     Ok(())
 }

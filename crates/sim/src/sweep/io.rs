@@ -1,0 +1,232 @@
+//! A sweep's folder on disk, written whole or not at all, and the merge of shard folders.
+//!
+//! Every sweep folder (whole sweep, shard, or merge) holds `scenario.toml` (the scenario
+//! with the effective `[sweep]` table), `samples.csv` and `sweep.json`; a complete sweep
+//! (shard `1/1` or a merge) also holds the figures. All files are first written to
+//! temporaries in the folder and only renamed into place once every one of them is
+//! complete, so a failure leaves the folder as it was.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::OutputError;
+use crate::output::{SCENARIO_FILE, temp_sibling};
+use crate::scenario::Scenario;
+use crate::sweep::SweepError;
+use crate::sweep::figures::{SweepFigure, draw_figure};
+use crate::sweep::sample::SampleOutcome;
+use crate::sweep::spec::Shard;
+use crate::sweep::stats::SweepSummary;
+use crate::sweep::table;
+
+/// The per-sample CSV.
+pub const SAMPLES_FILE: &str = "samples.csv";
+/// The JSON summary.
+pub const SWEEP_FILE: &str = "sweep.json";
+
+fn io_err(path: &Path, source: std::io::Error) -> OutputError {
+    OutputError::Io {
+        path: path.display().to_string(),
+        source,
+    }
+}
+
+/// Files staged as temporaries, renamed into place by [`Staged::commit`] or removed when
+/// dropped uncommitted.
+struct Staged(Vec<(PathBuf, PathBuf)>);
+
+impl Staged {
+    fn bytes(&mut self, path: PathBuf, bytes: &[u8]) -> Result<(), OutputError> {
+        use std::io::Write;
+        let tmp = temp_sibling(&path);
+        self.0.push((tmp.clone(), path));
+        let mut file = std::fs::File::create(&tmp).map_err(|e| io_err(&tmp, e))?;
+        file.write_all(bytes)
+            .and_then(|()| file.sync_all())
+            .map_err(|e| io_err(&tmp, e))
+    }
+
+    fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
+        let mut done = Vec::new();
+        for (tmp, path) in std::mem::take(&mut self.0) {
+            std::fs::rename(&tmp, &path).map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                io_err(&path, e)
+            })?;
+            done.push(path);
+        }
+        Ok(done)
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        for (tmp, _) in &self.0 {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+}
+
+/// Writes a sweep folder: `scenario_text` as `scenario.toml`, the samples, the summary
+/// and, for a complete sweep, the figures in the scenario's image formats. Returns the
+/// files written.
+pub fn write_sweep(
+    dir: &Path,
+    scenario: &Scenario,
+    scenario_text: &str,
+    outcomes: &[SampleOutcome],
+    summary: &SweepSummary,
+) -> Result<Vec<PathBuf>, OutputError> {
+    std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
+    let mut staged = Staged(Vec::new());
+    staged.bytes(dir.join(SCENARIO_FILE), scenario_text.as_bytes())?;
+    staged.bytes(dir.join(SAMPLES_FILE), table::to_csv(outcomes).as_bytes())?;
+    let mut json = serde_json::to_string_pretty(summary)?;
+    json.push('\n');
+    staged.bytes(dir.join(SWEEP_FILE), json.as_bytes())?;
+    if summary.shard == Shard::WHOLE {
+        for figure in SweepFigure::ALL {
+            for &format in &scenario.output.formats {
+                let path = dir.join(format!("{}.{}", figure.file_stem(), format.extension()));
+                let tmp = temp_sibling(&path);
+                staged.0.push((tmp.clone(), path.clone()));
+                draw_figure(
+                    &tmp,
+                    figure,
+                    format,
+                    &scenario.name,
+                    outcomes,
+                    scenario.simulation.duration_s,
+                )
+                .map_err(|reason| OutputError::Plot {
+                    path: path.display().to_string(),
+                    reason,
+                })?;
+            }
+        }
+    }
+    staged.commit()
+}
+
+/// One shard folder read back.
+#[derive(Debug, Clone)]
+pub struct ShardDir {
+    /// The folder.
+    pub dir: PathBuf,
+    /// `scenario.toml` as written.
+    pub scenario_text: String,
+    /// `sweep.json`.
+    pub summary: SweepSummary,
+    /// `samples.csv`.
+    pub outcomes: Vec<SampleOutcome>,
+}
+
+/// Reads a sweep folder (one shard or a whole sweep).
+pub fn read_shard(dir: &Path) -> Result<ShardDir, SweepError> {
+    let read = |name: &str| {
+        let path = dir.join(name);
+        std::fs::read_to_string(&path)
+            .map_err(|e| SweepError::Merge(format!("cannot read {}: {e}", path.display())))
+    };
+    let scenario_text = read(SCENARIO_FILE)?;
+    let json = read(SWEEP_FILE)?;
+    let summary: SweepSummary = serde_json::from_str(&json)
+        .map_err(|e| SweepError::Merge(format!("{}: {e}", dir.join(SWEEP_FILE).display())))?;
+    let outcomes = table::from_csv(&read(SAMPLES_FILE)?)
+        .map_err(|e| SweepError::Merge(format!("{}, {e}", dir.join(SAMPLES_FILE).display())))?;
+    Ok(ShardDir {
+        dir: dir.to_path_buf(),
+        scenario_text,
+        summary,
+        outcomes,
+    })
+}
+
+/// A merged sweep: the scenario text and every sample in order.
+#[derive(Debug, Clone)]
+pub struct Merged {
+    /// `scenario.toml` of the shards (identical in all).
+    pub scenario_text: String,
+    /// The sweep's seed.
+    pub seed: u64,
+    /// All samples, in order.
+    pub outcomes: Vec<SampleOutcome>,
+}
+
+/// Checks that `shards` are the complete set of shards of one sweep (same scenario and
+/// ranges, seed, sample count and shard count; each shard once; each holding exactly its
+/// samples) and concatenates them in sample order.
+pub fn merge(mut shards: Vec<ShardDir>) -> Result<Merged, SweepError> {
+    let bad = |m: String| Err(SweepError::Merge(m));
+    let Some(first) = shards.first() else {
+        return bad("no shard folders given".into());
+    };
+    let (seed, samples, count) = (
+        first.summary.seed,
+        first.summary.samples,
+        first.summary.shard.count,
+    );
+    let first_dir = first.dir.display().to_string();
+    let first_text = first.scenario_text.clone();
+    for s in &shards {
+        let d = s.dir.display();
+        if s.scenario_text != first_text {
+            return bad(format!(
+                "{d}: scenario.toml differs from {first_dir}'s: not the same scenario and \
+                 sweep ranges"
+            ));
+        }
+        let m = &s.summary;
+        if m.seed != seed {
+            return bad(format!(
+                "{d}: seed {} differs from {first_dir}'s {seed}",
+                m.seed
+            ));
+        }
+        if m.samples != samples {
+            return bad(format!(
+                "{d}: a sweep of {} samples, {first_dir} of {samples}",
+                m.samples
+            ));
+        }
+        if m.shard.count != count {
+            return bad(format!(
+                "{d}: shard {} of a {}-way split, {first_dir} of a {count}-way split",
+                m.shard, m.shard.count
+            ));
+        }
+        let range = m.shard.range(samples);
+        let held: Vec<usize> = s.outcomes.iter().map(|o| o.sample).collect();
+        if held != range.clone().collect::<Vec<_>>() || m.count != held.len() {
+            return bad(format!(
+                "{d}: samples.csv does not hold exactly samples {}..{} of shard {}",
+                range.start, range.end, m.shard
+            ));
+        }
+    }
+    shards.sort_by_key(|s| s.summary.shard.index);
+    for pair in shards.windows(2) {
+        if let [a, b] = pair
+            && a.summary.shard.index == b.summary.shard.index
+        {
+            return bad(format!(
+                "shard {} given twice ({} and {})",
+                a.summary.shard,
+                a.dir.display(),
+                b.dir.display()
+            ));
+        }
+    }
+    let missing: Vec<String> = (1..=count)
+        .filter(|k| !shards.iter().any(|s| s.summary.shard.index == *k))
+        .map(|k| format!("{k}/{count}"))
+        .collect();
+    if !missing.is_empty() {
+        return bad(format!("missing shard(s) {}", missing.join(", ")));
+    }
+    let outcomes = shards.into_iter().flat_map(|s| s.outcomes).collect();
+    Ok(Merged {
+        scenario_text: first_text,
+        seed,
+        outcomes,
+    })
+}
