@@ -26,5 +26,7 @@ pub fn geodesic<T: RealField + Copy>(
 /// The geodesic (bi-invariant) distance: the angle of `aᵀ b`, in `[0, π]` rad.
 #[inline]
 pub fn distance<T: RealField + Copy>(a: &Rotation3<T>, b: &Rotation3<T>) -> T {
-    angle(&Rotation3::from_matrix_unchecked(a.matrix().tr_mul(b.matrix())))
+    angle(&Rotation3::from_matrix_unchecked(
+        a.matrix().tr_mul(b.matrix()),
+    ))
 }
