@@ -2,13 +2,13 @@
 //! (5)–(7) and torque (16), with the Lyapunov values (14) and (19) as diagnostics.
 
 use nalgebra::{RealField, Rotation3, Vector3};
-use vtol_dynamics::{Inputs, VehicleParams, VehicleState};
-use vtol_so3::{all_finite, attitude_error, to_f64};
+use vtol_dynamics::{Inputs, VehicleParams, VehicleState, all_finite_parts};
+use vtol_so3::{attitude_error, to_f64};
 
 use crate::error::ControlError;
 use crate::gains::Gains;
 use crate::intermediate::{IntermediateAttitude, min_norm};
-use crate::jet::Jet3;
+use crate::jet::{Jet3, Saturation};
 use crate::reference::TrackingReference;
 
 /// `E` counts as outside D when `1 + tr E ≤ √ε`: there `e_E` (17) and `Ψ` (19) are
@@ -125,10 +125,25 @@ impl<T: RealField + Copy> Controller<T> {
         velocity: &Vector3<T>,
         reference: &TrackingReference<T>,
     ) -> Vector3<T> {
-        let sat = |x: Vector3<T>| x / (T::one() + x.norm_squared()).sqrt();
-        sat(position - reference.position) * self.gains.k1
-            + sat(velocity - reference.velocity) * self.gains.k2
-            + reference.feedforward
+        let e_p = position - reference.position;
+        let e_v = velocity - reference.velocity;
+        self.virtual_control_parts(&e_p, &e_v, &reference.feedforward)
+            .0
+    }
+
+    /// `F` (11) from `e_p`, `e_v` and `a_ff`, with the saturation factors of `e_p`, `e_v`
+    /// (reused by [`Controller::evaluate`] for `Ḟ`, `F̈`).
+    #[inline]
+    fn virtual_control_parts(
+        &self,
+        e_p: &Vector3<T>,
+        e_v: &Vector3<T>,
+        a_ff: &Vector3<T>,
+    ) -> (Vector3<T>, Saturation<T>, Saturation<T>) {
+        let sat_p = Saturation::new(e_p);
+        let sat_v = Saturation::new(e_v);
+        let f = (e_p * sat_p.u) * self.gains.k1 + (e_v * sat_v.u) * self.gains.k2 + a_ff;
+        (f, sat_p, sat_v)
     }
 
     /// One evaluation of the law for `state` tracking `reference`.
@@ -171,7 +186,7 @@ impl<T: RealField + Copy> Controller<T> {
         // (11), (12): F and f from the errors' values.
         let e_p = state.position - reference.position;
         let e_v = state.velocity - reference.velocity;
-        let f_vec = self.virtual_control(&state.position, &state.velocity, reference);
+        let (f_vec, sat_p, sat_v) = self.virtual_control_parts(&e_p, &e_v, &a_ff.value);
         let f_norm = f_vec.norm();
         if !f_norm.is_finite() || f_norm <= min_norm::<T>() {
             return Err(ControlError::VanishingVirtualControl {
@@ -181,27 +196,28 @@ impl<T: RealField + Copy> Controller<T> {
         let thrust = m * f_norm;
         // ė_v = a_ff − (f/m) R e3 along (1a), (2a).
         let e_v_dot = a_ff.value - b3 * f_norm;
-        // Ḟ needs only ė_p = e_v and ė_v; then ḟ = m b3cᵀḞ gives ë_v.
-        let e_p_partial = Jet3::new(e_p, e_v, e_v_dot).saturate();
-        let f_dot = e_p_partial.dot * k1
-            + Jet3::new(e_v, e_v_dot, Vector3::zeros()).saturate().dot * k2
-            + a_ff.dot;
-        let b3c_value = f_vec / f_norm;
+        // Ḟ needs only ė_p = e_v and ė_v; then ḟ = m b3cᵀḞ gives ë_v. σ and σ̇ of e_p and
+        // e_v are computed once (`Saturation`), σ̈ once ë_v is known.
+        let sat_p = sat_p.with_rate(&e_p, &e_v);
+        let sat_v = sat_v.with_rate(&e_v, &e_v_dot);
+        let f_dot = sat_p.rate(&e_p, &e_v) * k1 + sat_v.rate(&e_v, &e_v_dot) * k2 + a_ff.dot;
+        let b3c_value = f_vec * (one / f_norm);
         let f_norm_dot = b3c_value.dot(&f_dot);
-        let e_v_ddot = a_ff.dot - b3 * f_norm_dot - r * omega.cross(&Vector3::z()) * f_norm;
-        let f_jet = e_p_partial * k1 + Jet3::new(e_v, e_v_dot, e_v_ddot).saturate() * k2 + a_ff;
+        // R (ω × e3) with ω × e3 = (ω_y, −ω_x, 0): ω_y R e1 − ω_x R e2.
+        let r_w_e3 = r.column(0) * omega.y - r.column(1) * omega.x;
+        let e_v_ddot = a_ff.dot - b3 * f_norm_dot - r_w_e3 * f_norm;
+        let f_ddot = sat_p.jet(&e_p, &e_v, &e_v_dot).ddot * k1
+            + sat_v.jet(&e_v, &e_v_dot, &e_v_ddot).ddot * k2
+            + a_ff.ddot;
         let normalized =
-            f_jet
-                .normalize(min_norm::<T>())
-                .ok_or(ControlError::VanishingVirtualControl {
-                    norm: to_f64(f_norm),
-                })?;
+            Jet3::new(f_vec, f_dot, f_ddot).normalized_with(f_norm, b3c_value, f_norm_dot);
 
         // (5)–(7) and the closed-form ω_c, ω̇_c.
         let rc = IntermediateAttitude::new(normalized.unit, &reference.heading_jet(), &a_ff)?;
 
         // E = R_cᵀ R, e_E (17), Ψ (19).
-        let e = rc.rotation.transpose() * state.attitude;
+        let e =
+            Rotation3::from_matrix_unchecked(rc.rotation.matrix().tr_mul(state.attitude.matrix()));
         let trace = e.matrix().trace();
         if trace <= domain_margin::<T>() - one {
             return Err(ControlError::OutsideDomain {
@@ -209,8 +225,7 @@ impl<T: RealField + Copy> Controller<T> {
             });
         }
         let err = attitude_error(&e)?;
-        let et = e.transpose();
-        let et_omega_c = et * rc.omega_c;
+        let et_omega_c = e.matrix().tr_mul(&rc.omega_c);
         let e_omega = omega - et_omega_c;
         let j_omega = j * omega;
         // (16).
@@ -218,9 +233,9 @@ impl<T: RealField + Copy> Controller<T> {
             - e_omega * alpha2
             - j_omega.cross(&omega)
             - j * e_omega.cross(&et_omega_c)
-            + j * (et * rc.omega_c_dot);
+            + j * e.matrix().tr_mul(&rc.omega_c_dot);
 
-        let v_p = k1 * ((one + e_p.norm_squared()).sqrt() - one) + half * e_v.norm_squared();
+        let v_p = k1 * (sat_p.root - one) + half * e_v.norm_squared();
         let v_r = alpha1 * err.psi + half * e_omega.dot(&(j * e_omega));
         let out = ControlOutput {
             inputs: Inputs { thrust, torque },
@@ -242,13 +257,11 @@ impl<T: RealField + Copy> Controller<T> {
                 heading_fallback: rc.heading_fallback,
             },
         };
-        if !(out.inputs.is_finite()
-            && out.thrust_dot.is_finite()
-            && out.thrust_ddot.is_finite()
-            && all_finite(&out.diagnostics.omega_c_dot)
-            && v_r.is_finite()
-            && v_p.is_finite())
-        {
+        if !all_finite_parts(&[
+            &[thrust, out.thrust_dot, out.thrust_ddot, v_r, v_p],
+            torque.as_slice(),
+            rc.omega_c_dot.as_slice(),
+        ]) {
             return Err(ControlError::NonFinite {
                 what: "control output (overflow)",
             });

@@ -107,20 +107,28 @@ impl<T: RealField + Copy> Jet3<T> {
         if !(r.is_finite() && r > min_norm && r > T::zero()) {
             return None;
         }
+        let n = self.value * (T::one() / r);
+        Some(self.normalized_with(r, n, n.dot(&self.dot)))
+    }
+
+    /// [`Jet3::normalize`] given `r = ‖x‖ > 0`, `n = x/r` and `ṙ = nᵀẋ` already computed
+    /// (the controller needs them before `ẍ` is known).
+    #[inline]
+    pub(crate) fn normalized_with(&self, r: T, n: Vector3<T>, r_dot: T) -> Normalized<T> {
         let two = T::one() + T::one();
-        let n = self.value / r;
-        let r_dot = n.dot(&self.dot);
-        let n_dot = (self.dot - n * r_dot) / r;
+        // One division, then products (a division per entry costs several products).
+        let inv_r = T::one() / r;
+        let n_dot = (self.dot - n * r_dot) * inv_r;
         let r_ddot = n_dot.dot(&self.dot) + n.dot(&self.ddot);
-        let n_ddot = (self.ddot - n * r_ddot - n_dot * (r_dot * two)) / r;
-        Some(Normalized {
+        let n_ddot = (self.ddot - n * r_ddot - n_dot * (r_dot * two)) * inv_r;
+        Normalized {
             unit: Self::new(n, n_dot, n_ddot),
             norm: ScalarJet {
                 value: r,
                 dot: r_dot,
                 ddot: r_ddot,
             },
-        })
+        }
     }
 
     /// The saturation `σ(x) = x / √(1 + xᵀx)` of (11) and (13), with exact derivatives:
@@ -128,17 +136,73 @@ impl<T: RealField + Copy> Jet3<T> {
     /// and `σ = u x`.
     #[inline]
     pub fn saturate(&self) -> Self {
+        let sat = Saturation::new(&self.value).with_rate(&self.value, &self.dot);
+        sat.jet(&self.value, &self.dot, &self.ddot)
+    }
+}
+
+/// The saturation `σ(x) = u x`, `u = (1 + xᵀx)^(−1/2)` of (11), built in stages so that a
+/// caller can use `σ(x)` and `σ̇(x)` before `ẍ` is known (the controller's `ë_v` depends on
+/// `ḟ`, which depends on `σ̇(e_v)`) without computing them twice.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Saturation<T: RealField + Copy> {
+    /// `√(1 + xᵀx) = 1/u` (for `V_p` (14)).
+    pub(crate) root: T,
+    /// `u`.
+    pub(crate) u: T,
+    /// `u³`.
+    u3: T,
+    /// `xᵀẋ`.
+    xd: T,
+    /// `u̇ = −(xᵀẋ) u³`.
+    u_dot: T,
+}
+
+impl<T: RealField + Copy> Saturation<T> {
+    /// `u` at `x` (rates not yet set).
+    #[inline]
+    pub(crate) fn new(x: &Vector3<T>) -> Self {
+        let one = T::one();
+        let root = (one + x.norm_squared()).sqrt();
+        let u = one / root;
+        Self {
+            root,
+            u,
+            u3: u * u * u,
+            xd: T::zero(),
+            u_dot: T::zero(),
+        }
+    }
+
+    /// Adds `u̇` for the rate `ẋ`.
+    #[inline]
+    pub(crate) fn with_rate(self, x: &Vector3<T>, x_dot: &Vector3<T>) -> Self {
+        let xd = x.dot(x_dot);
+        Self {
+            xd,
+            u_dot: -xd * self.u3,
+            ..self
+        }
+    }
+
+    /// `σ̇ = u̇ x + u ẋ` (needs [`Saturation::with_rate`]).
+    #[inline]
+    pub(crate) fn rate(&self, x: &Vector3<T>, x_dot: &Vector3<T>) -> Vector3<T> {
+        x * self.u_dot + x_dot * self.u
+    }
+
+    /// The full jet `(σ, σ̇, σ̈)` with `ü = −(ẋᵀẋ + xᵀẍ) u³ + 3 (xᵀẋ)² u⁵` (needs
+    /// [`Saturation::with_rate`]).
+    #[inline]
+    pub(crate) fn jet(&self, x: &Vector3<T>, x_dot: &Vector3<T>, x_ddot: &Vector3<T>) -> Jet3<T> {
         let one = T::one();
         let three = one + one + one;
-        let u = one / (one + self.value.norm_squared()).sqrt();
-        let u3 = u * u * u;
-        let xd = self.value.dot(&self.dot);
-        let u_dot = -xd * u3;
-        let u_ddot = -(self.dot.norm_squared() + self.value.dot(&self.ddot)) * u3
-            + three * xd * xd * u3 * u * u;
-        self.scale(&ScalarJet {
+        let u = self.u;
+        let u_ddot = -(x_dot.norm_squared() + x.dot(x_ddot)) * self.u3
+            + three * self.xd * self.xd * self.u3 * u * u;
+        Jet3::new(*x, *x_dot, *x_ddot).scale(&ScalarJet {
             value: u,
-            dot: u_dot,
+            dot: self.u_dot,
             ddot: u_ddot,
         })
     }

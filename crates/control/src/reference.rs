@@ -2,7 +2,7 @@
 //! and the heading `b1d` of (6), each with the derivatives `ω_c`, `ω̇_c` need.
 
 use nalgebra::{RealField, Rotation3, Vector3};
-use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState};
+use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState, all_finite_parts};
 use vtol_so3::{all_finite, hat, to_f64};
 
 use crate::error::ControlError;
@@ -128,10 +128,17 @@ impl<T: RealField + Copy> TrackingReference<T> {
     }
 
     /// True when every entry is finite.
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        all_finite(&self.position)
-            && all_finite(&self.velocity)
-            && self.feedforward_jet().is_finite()
-            && self.heading_jet().is_finite()
+        all_finite_parts(&[
+            self.position.as_slice(),
+            self.velocity.as_slice(),
+            self.feedforward.as_slice(),
+            self.feedforward_dot.as_slice(),
+            self.feedforward_ddot.as_slice(),
+            self.heading.as_slice(),
+            self.heading_dot.as_slice(),
+            self.heading_ddot.as_slice(),
+        ])
     }
 }

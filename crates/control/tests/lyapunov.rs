@@ -15,6 +15,13 @@ use vtol_control::TrackingReference;
 /// mismatches of 1e-2 relative and a rising `V_R`).
 const H: f64 = 1e-5;
 
+/// Lemma 4 needs `E(0)` in `D = {tr E > −1}`; the properties are sampled with a margin,
+/// `1 + tr E ≥ 0.05` (attitude error below ~167°). At the boundary `Ψ` and `e_E` grow like
+/// `1/(1 + tr E)`, so the finite-difference truncation error (∝ h²/(1 + tr E)³) and the
+/// RK4 error both blow up: a draw with `1 + tr E = 1.2e-7` gave a 6e-4 relative mismatch
+/// that is the difference quotient's, not the law's.
+const DOMAIN_MARGIN: f64 = 0.05;
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -33,6 +40,7 @@ proptest! {
         let r = run(&c, &paper_leader(), leader, follower, H, 2, |s| outs.push(s.out));
         prop_assume!(r.is_ok());
         let (a, b, d) = (outs[0].diagnostics, outs[1].diagnostics, outs[2].diagnostics);
+        prop_assume!(1.0 + a.attitude_error.matrix().trace() >= DOMAIN_MARGIN);
         let alpha2 = c.gains().alpha2;
         let fd = (d.v_r - a.v_r) / (2.0 * H);
         let expected = -alpha2 * b.e_omega.norm_squared();
@@ -99,15 +107,20 @@ proptest! {
         let mut prev: Option<f64> = None;
         let mut start = 0.0;
         let mut worst_rise = 0.0f64;
+        let mut start_trace = 3.0;
         let r = run(&c, &paper_leader(), leader_vb(), follower, 0.005, 2000, |s| {
             let v = s.out.diagnostics.v_r;
             match prev {
                 Some(p) => worst_rise = worst_rise.max(v - p),
-                None => start = v,
+                None => {
+                    start = v;
+                    start_trace = s.out.diagnostics.attitude_error.matrix().trace();
+                }
             }
             prev = Some(v);
         });
         prop_assume!(r.is_ok());
+        prop_assume!(1.0 + start_trace >= DOMAIN_MARGIN);
         prop_assert!(worst_rise <= 1e-9 * (1.0 + start), "V_R rose by {worst_rise:e}");
     }
 }

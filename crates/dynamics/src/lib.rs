@@ -33,4 +33,6 @@ pub use integrator::MultiStepper;
 pub use integrator::{AdaptiveSolution, AdaptiveStep, AdaptiveStepper, Method, step, step_zoh};
 pub use leader::{ConstantSchedule, FnSchedule, InputSchedule, LeaderInputs, SinusoidalTorque};
 pub use mixer::{QuadMixer, RotorCommand};
-pub use model::{Inputs, StateDerivative, VehicleParams, VehicleState, rhs, rhs_with_force};
+pub use model::{
+    Inputs, StateDerivative, VehicleParams, VehicleState, all_finite_parts, rhs, rhs_with_force,
+};

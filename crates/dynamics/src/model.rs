@@ -147,12 +147,26 @@ impl<T: RealField + Copy> VehicleState<T> {
     }
 
     /// True when every component is finite.
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        all_finite(&self.position)
-            && all_finite(&self.velocity)
-            && all_finite(self.attitude.matrix())
-            && all_finite(&self.angular_velocity)
+        all_finite_parts(&[
+            self.position.as_slice(),
+            self.velocity.as_slice(),
+            self.attitude.matrix().as_slice(),
+            self.angular_velocity.as_slice(),
+        ])
     }
+}
+
+/// True when every entry of every slice is finite (no NaN, no ±∞). Branch-free (`&`, not
+/// `&&`, of each entry's test): cheaper than a short-circuiting test per entry on the hot
+/// paths that check whole states and messages, and without a long floating-point
+/// dependency chain.
+#[inline]
+pub fn all_finite_parts<T: RealField + Copy>(parts: &[&[T]]) -> bool {
+    parts.iter().fold(true, |ok, part| {
+        ok & part.iter().fold(true, |ok, x| ok & x.is_finite())
+    })
 }
 
 /// Control inputs: collective thrust `f` (N, along `−R e₃`) and body torque `τ` (N·m).
@@ -168,7 +182,7 @@ pub struct Inputs<T: RealField + Copy> {
 impl<T: RealField + Copy> Inputs<T> {
     /// True when thrust and torque are finite.
     pub fn is_finite(&self) -> bool {
-        self.thrust.is_finite() && all_finite(&self.torque)
+        all_finite_parts(&[core::slice::from_ref(&self.thrust), self.torque.as_slice()])
     }
 }
 

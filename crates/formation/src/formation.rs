@@ -28,7 +28,10 @@ use crate::faults::{
 };
 use crate::graph::Graph;
 use crate::message::Message;
-use crate::virtual_leader::{KinematicsMode, VirtualLeader, VirtualLeaderError, virtual_leader};
+use crate::virtual_leader::{
+    KinematicsMode, ParentTerms, VirtualLeader, VirtualLeaderError, virtual_leader,
+    virtual_leader_from,
+};
 use crate::weights::{LambdaConfig, WeightError, gamma_row, gamma_weights, lambda_weights};
 
 /// When the followers' control law is evaluated.
@@ -295,19 +298,33 @@ struct Agent<T: RealField + Copy> {
     act_inbox: Vec<Message<T>>,
     act_lambda: Vec<T>,
     act_gamma: Vec<T>,
-    /// The hover reference of an orphan.
-    held: Option<TrackingReference<T>>,
+    /// True once the agent is an orphan (it then flies `cold.held`).
+    orphan: bool,
     /// What the node published at the current evaluation.
     sent: Message<T>,
+    /// `ParentTerms` of `sent`, for the children (only kept up to date when `publishes`).
+    terms: ParentTerms<T>,
+    /// True when the node has children.
+    publishes: bool,
     /// The last `k + 1` periods' messages (ring buffer; empty without delay).
     history: Vec<Message<T>>,
     /// What the plant gets.
     inputs: Inputs<T>,
+    status: FollowerStatus,
+    /// The large records touched at most once per control period, kept out of line so
+    /// that a level of agents (what every evaluation walks) stays dense in cache.
+    cold: Box<Cold<T>>,
+}
+
+/// The rarely touched part of an [`Agent`].
+#[derive(Clone)]
+struct Cold<T: RealField + Copy> {
+    /// The hover reference of an orphan.
+    held: Option<TrackingReference<T>>,
     /// Recorded at each period's first evaluation.
     output: ControlOutput<T>,
     vl: VirtualLeader<T>,
     noise: NoiseSample<T>,
-    status: FollowerStatus,
 }
 
 impl<T: RealField + Copy> Agent<T> {
@@ -343,7 +360,10 @@ impl<T: RealField + Copy> Agent<T> {
         inbox_filled: bool,
     ) -> Result<(), FormationError> {
         let i = self.node;
-        if !inbox_filled {
+        // With the ideal link the parents' messages are read in place (`direct`); the inbox
+        // is only filled where it is read: after a parent loss.
+        let direct = !inbox_filled && !self.degraded && sh.delay == 0;
+        if !inbox_filled && !direct {
             for (dst, &ps) in self.inbox.iter_mut().zip(&self.parent_slots) {
                 if let Some(src) = lower.get(ps) {
                     *dst = *src.published(epoch, sh.delay);
@@ -360,9 +380,9 @@ impl<T: RealField + Copy> Agent<T> {
         let measured = match &sh.noise {
             Some(noise) => {
                 if record {
-                    self.noise = NoiseSample::draw(noise, sh.seed, i, epoch);
+                    self.cold.noise = NoiseSample::draw(noise, sh.seed, i, epoch);
                 }
-                self.noise.measure(truth)
+                self.cold.noise.measure(truth)
             }
             None => *truth,
         };
@@ -370,8 +390,9 @@ impl<T: RealField + Copy> Agent<T> {
             follower: i,
             source,
         };
-        let (reference, vl) = if let Some(held) = &self.held {
-            (*held, None)
+        let held = if self.orphan { self.cold.held } else { None };
+        let (reference, vl) = if let Some(held) = held {
+            (held, None)
         } else if self.degraded {
             for (dst, &e) in self.act_inbox.iter_mut().zip(&self.act_edge) {
                 if let Some(src) = self.inbox.get(e) {
@@ -387,6 +408,28 @@ impl<T: RealField + Copy> Agent<T> {
             )
             .map_err(vl_err)?;
             (vl.reference(&self.offset), Some(vl))
+        } else if direct {
+            // Without delay a parent publishes `sent`, with its `terms` computed once.
+            // A missing slot cannot happen (slots are built from the graph); it would read
+            // the stale inbox entry, as the copying path did.
+            let parents = self
+                .parent_slots
+                .iter()
+                .zip(&self.inbox)
+                .map(|(&ps, stale)| {
+                    lower
+                        .get(ps)
+                        .map_or((stale, None), |a| (&a.sent, Some(&a.terms)))
+                });
+            let vl = virtual_leader_from(
+                &sh.params,
+                parents,
+                &self.lambda,
+                &self.gamma,
+                sh.kinematics,
+            )
+            .map_err(vl_err)?;
+            (vl.reference(&self.offset), Some(vl))
         } else {
             let vl = virtual_leader(
                 &sh.params,
@@ -398,10 +441,10 @@ impl<T: RealField + Copy> Agent<T> {
             .map_err(vl_err)?;
             (vl.reference(&self.offset), Some(vl))
         };
-        let out = sh
-            .controller
-            .evaluate(&measured, &reference)
-            .map_err(|e| FormationError::control(i, e))?;
+        let out = match sh.controller.evaluate(&measured, &reference) {
+            Ok(out) => out,
+            Err(e) => return Err(FormationError::control(i, e)),
+        };
         self.sent = Message {
             state: measured,
             offset: self.offset,
@@ -410,6 +453,9 @@ impl<T: RealField + Copy> Agent<T> {
             thrust_ddot: out.thrust_ddot,
             torque: out.inputs.torque,
         };
+        if self.publishes {
+            self.terms = ParentTerms::new(&sh.params, &self.sent);
+        }
         self.inputs = match &sh.mixer {
             Some(mixer) => {
                 let cmd =
@@ -428,9 +474,9 @@ impl<T: RealField + Copy> Agent<T> {
             None => out.inputs,
         };
         if record {
-            self.output = out;
+            self.cold.output = out;
             if let Some(vl) = vl {
-                self.vl = vl;
+                self.cold.vl = vl;
             }
             self.push_history(epoch, sh.delay);
         }
@@ -545,6 +591,9 @@ impl<T: RealField + Copy> Agents<T> {
                 torque: li.torque,
             };
             *u0 = li.inputs();
+            if a0.publishes {
+                a0.terms = ParentTerms::new(&self.shared.params, &a0.sent);
+            }
             if record {
                 a0.push_history(epoch, delay);
             }
@@ -606,8 +655,8 @@ impl<T: RealField + Copy> Agents<T> {
                     self.virtual_leaders.get_mut(i - 1),
                 )
             {
-                *o = ag.output;
-                *v = ag.vl;
+                *o = ag.cold.output;
+                *v = ag.cold.vl;
             }
         }
         if record {
@@ -653,7 +702,8 @@ impl<T: RealField + Copy> Agents<T> {
                 let held = hold_reference(&self.shared.params, position, heading)
                     .map_err(|e| FormationError::control(child, e))?;
                 if let Some(ag) = self.agents.get_mut(slot) {
-                    ag.held = Some(held);
+                    ag.cold.held = Some(held);
+                    ag.orphan = true;
                     ag.status.orphaned_at = Some(to_f64(t));
                 }
                 self.events.push(FaultEvent::Orphaned {
@@ -940,17 +990,22 @@ impl<T: RealField + Copy> Formation<T> {
                     act_inbox: Vec::with_capacity(reserve),
                     act_lambda: Vec::with_capacity(reserve),
                     act_gamma: Vec::with_capacity(reserve),
-                    held: None,
+                    orphan: false,
                     sent: blank,
+                    terms: ParentTerms::new(&params, &blank),
+                    publishes: !graph.children(i).is_empty(),
                     history: vec![blank; if delay > 0 { delay + 1 } else { 0 }],
                     inputs: zero_inputs,
-                    output: blank_output(),
-                    vl: blank_vl,
-                    noise: NoiseSample::zero(),
                     status: FollowerStatus {
                         active_parents: p,
                         ..FollowerStatus::default()
                     },
+                    cold: Box::new(Cold {
+                        held: None,
+                        output: blank_output(),
+                        vl: blank_vl,
+                        noise: NoiseSample::zero(),
+                    }),
                 }
             })
             .collect();
@@ -1224,6 +1279,9 @@ impl<T: RealField + Copy> Formation<T> {
     #[cfg(feature = "parallel")]
     pub fn set_parallel(&mut self, on: bool) {
         self.agents.parallel = on;
+        // The integrator's per-vehicle stage arithmetic too (plain steps; with wind the
+        // force closure keeps it sequential).
+        self.stepper.set_parallel(on);
     }
 
     /// Whether levels are evaluated in parallel.

@@ -8,7 +8,7 @@
 
 use nalgebra::{RealField, Vector3};
 use serde::{Deserialize, Serialize};
-use vtol_dynamics::VehicleState;
+use vtol_dynamics::{VehicleState, all_finite_parts};
 
 /// The message a node `j` publishes to its children.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -34,12 +34,17 @@ pub struct Message<T: RealField + Copy> {
 
 impl<T: RealField + Copy> Message<T> {
     /// True when every field is finite.
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        self.state.is_finite()
-            && vtol_so3::all_finite(&self.offset)
-            && self.thrust.is_finite()
-            && self.thrust_dot.is_finite()
-            && self.thrust_ddot.is_finite()
-            && vtol_so3::all_finite(&self.torque)
+        let s = &self.state;
+        all_finite_parts(&[
+            s.position.as_slice(),
+            s.velocity.as_slice(),
+            s.attitude.matrix().as_slice(),
+            s.angular_velocity.as_slice(),
+            self.offset.as_slice(),
+            &[self.thrust, self.thrust_dot, self.thrust_ddot],
+            self.torque.as_slice(),
+        ])
     }
 }

@@ -14,7 +14,7 @@
 use nalgebra::{RealField, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 use vtol_control::TrackingReference;
-use vtol_dynamics::VehicleParams;
+use vtol_dynamics::{VehicleParams, all_finite_parts};
 use vtol_so3::{exp, geodesic, log, right_jacobian, right_jacobian_derivative, right_jacobian_inv};
 
 use crate::message::Message;
@@ -119,10 +119,12 @@ impl<T: RealField + Copy> VirtualLeader<T> {
         let e1 = Vector3::x();
         let w = self.angular_velocity;
         let we1 = w.cross(&e1);
+        let r = self.attitude.matrix();
         [
-            self.attitude * e1,
-            self.attitude * we1,
-            self.attitude * (w.cross(&we1) + self.angular_acceleration.cross(&e1)),
+            // R e₁ is the first column; R (ω × e₁) = ω_z R e₂ − ω_y R e₃.
+            r.column(0).into_owned(),
+            r.column(1) * w.z - r.column(2) * w.y,
+            r * (w.cross(&we1) + self.angular_acceleration.cross(&e1)),
         ]
     }
 }
@@ -190,6 +192,93 @@ pub fn virtual_leader<T: RealField + Copy>(
     gamma: &[T],
     mode: KinematicsMode,
 ) -> Result<VirtualLeader<T>, VirtualLeaderError> {
+    virtual_leader_from(params, parents.iter(), lambda, gamma, mode)
+}
+
+/// What every child's virtual leader derives from one parent's message alone: `ω̇_j` and
+/// `f_j R_j e₃` with its first two time derivatives (see [`virtual_leader`]). A formation
+/// computes them once per parent instead of once per edge.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ParentTerms<T: RealField + Copy> {
+    w_dot: Vector3<T>,
+    a: Vector3<T>,
+    a_dot: Vector3<T>,
+    a_ddot: Vector3<T>,
+}
+
+impl<T: RealField + Copy> ParentTerms<T> {
+    /// `ω̇_j = J⁻¹((Jω_j)^∧ω_j + τ_j)`; `(f R e₃)˙ = ḟ R e₃ + f R (ω × e₃)`;
+    /// `(f R e₃)¨ = f̈ R e₃ + 2 ḟ R (ω × e₃) + f R (ω × (ω × e₃) + ω̇ × e₃)`.
+    #[inline]
+    pub(crate) fn new(params: &VehicleParams<T>, m: &Message<T>) -> Self {
+        let e3 = Vector3::z();
+        let two = T::one() + T::one();
+        let s = &m.state;
+        let w = s.angular_velocity;
+        let w_dot = params.angular_acceleration(&w, &m.torque);
+        let we3 = w.cross(&e3);
+        let r = &s.attitude;
+        Self {
+            w_dot,
+            a: r.matrix().column(2) * m.thrust,
+            a_dot: r * (e3 * m.thrust_dot + we3 * m.thrust),
+            a_ddot: r
+                * (e3 * m.thrust_ddot
+                    + we3 * (two * m.thrust_dot)
+                    + (w.cross(&we3) + w_dot.cross(&e3)) * m.thrust),
+        }
+    }
+}
+
+/// A parent as [`virtual_leader_from`] sees it: its message, and its [`ParentTerms`]
+/// (computed from the message, or precomputed by the sender).
+pub(crate) trait ParentView<'a, T: RealField + Copy> {
+    /// The message.
+    fn message(&self) -> &'a Message<T>;
+    /// The terms derived from it.
+    fn terms(&self, params: &VehicleParams<T>) -> ParentTerms<T>;
+}
+
+impl<'a, T: RealField + Copy> ParentView<'a, T> for &'a Message<T> {
+    #[inline]
+    fn message(&self) -> &'a Message<T> {
+        self
+    }
+    #[inline]
+    fn terms(&self, params: &VehicleParams<T>) -> ParentTerms<T> {
+        ParentTerms::new(params, self)
+    }
+}
+
+impl<'a, T: RealField + Copy> ParentView<'a, T> for (&'a Message<T>, Option<&'a ParentTerms<T>>) {
+    #[inline]
+    fn message(&self) -> &'a Message<T> {
+        self.0
+    }
+    #[inline]
+    fn terms(&self, params: &VehicleParams<T>) -> ParentTerms<T> {
+        match self.1 {
+            Some(t) => *t,
+            None => ParentTerms::new(params, self.0),
+        }
+    }
+}
+
+/// [`virtual_leader`] over any (cloneable) sequence of parent messages, so that a
+/// formation can read its parents' messages in place instead of copying them into an
+/// inbox first. Same checks, same arithmetic, same result.
+pub(crate) fn virtual_leader_from<'a, T, P, I>(
+    params: &VehicleParams<T>,
+    parents: I,
+    lambda: &[T],
+    gamma: &[T],
+    mode: KinematicsMode,
+) -> Result<VirtualLeader<T>, VirtualLeaderError>
+where
+    T: RealField + Copy + 'a,
+    P: ParentView<'a, T>,
+    I: ExactSizeIterator<Item = P> + Clone,
+{
     if parents.len() != lambda.len() || parents.len() != gamma.len() {
         return Err(VirtualLeaderError::LengthMismatch {
             parents: parents.len(),
@@ -197,7 +286,7 @@ pub fn virtual_leader<T: RealField + Copy>(
             gamma: gamma.len(),
         });
     }
-    let (Some(first), Some(&lambda0)) = (parents.first(), lambda.first()) else {
+    let (Some(first), Some(&lambda0)) = (parents.clone().next(), lambda.first()) else {
         return Err(VirtualLeaderError::NoParents);
     };
     if lambda0 != T::one() {
@@ -205,13 +294,9 @@ pub fn virtual_leader<T: RealField + Copy>(
             value: vtol_so3::to_f64(lambda0),
         });
     }
-    if let Some(index) = parents.iter().position(|m| !m.is_finite()) {
-        return Err(VirtualLeaderError::NonFiniteMessage { index });
-    }
 
-    let e3 = Vector3::z();
+    let first = first.message();
     let inv_m = T::one() / params.mass();
-    let two = T::one() + T::one();
     let zero = Vector3::zeros();
     let mut out = VirtualLeader {
         attitude: first.state.attitude,
@@ -224,68 +309,71 @@ pub fn virtual_leader<T: RealField + Copy>(
         feedforward_dot: zero,
         feedforward_ddot: zero,
     };
-    for (m, &g) in parents.iter().zip(gamma) {
+    // `Exact`: the attitude jet of (27), started at the first parent.
+    let mut acc = AttitudeJet {
+        r: first.state.attitude,
+        w: zero,
+        w_dot: zero,
+    };
+    // One pass: the sums (30)–(33) and the geodesic iteration (27) are independent, so
+    // doing them together gives the same values as two passes. A non-finite message is
+    // reported before anything is returned, with its index, as a separate check would.
+    for (index, ((p, &g), &l)) in parents.zip(gamma).zip(lambda).enumerate() {
+        let m = p.message();
+        if !m.is_finite() {
+            return Err(VirtualLeaderError::NonFiniteMessage { index });
+        }
         let s = &m.state;
         let w = s.angular_velocity;
-        let w_dot = params.angular_acceleration(&w, &m.torque);
-        // (f R e₃)˙ = ḟ R e₃ + f R (ω × e₃);
-        // (f R e₃)¨ = f̈ R e₃ + 2 ḟ R (ω × e₃) + f R (ω × (ω × e₃) + ω̇ × e₃).
-        let we3 = w.cross(&e3);
         let r = &s.attitude;
-        let a = r * e3 * m.thrust;
-        let a_dot = r * (e3 * m.thrust_dot + we3 * m.thrust);
-        let a_ddot = r
-            * (e3 * m.thrust_ddot
-                + we3 * (two * m.thrust_dot)
-                + (w.cross(&we3) + w_dot.cross(&e3)) * m.thrust);
+        let ParentTerms {
+            w_dot,
+            a,
+            a_dot,
+            a_ddot,
+        } = p.terms(params);
         out.position += (s.position - m.offset) * g;
         out.velocity += s.velocity * g;
         out.feedforward += a * (g * inv_m);
         out.feedforward_dot += a_dot * (g * inv_m);
         out.feedforward_ddot += a_ddot * (g * inv_m);
         out.torque += m.torque * g;
-        if mode == KinematicsMode::Paper {
-            out.angular_velocity += w * g;
-            out.angular_acceleration += w_dot * g;
-        }
-    }
-
-    let rest = parents.iter().zip(lambda).skip(1);
-    match mode {
-        KinematicsMode::Paper => {
-            for (m, &l) in rest {
-                out.attitude = geodesic(&out.attitude, &m.state.attitude, l);
+        match mode {
+            KinematicsMode::Paper => {
+                out.angular_velocity += w * g;
+                out.angular_acceleration += w_dot * g;
+                // (27); the first parent has λ = 1: the iteration starts at it.
+                if index > 0 {
+                    out.attitude = geodesic(&out.attitude, r, l);
+                }
+            }
+            KinematicsMode::Exact => {
+                let jet = AttitudeJet { r: *r, w, w_dot };
+                acc = if index == 0 {
+                    jet
+                } else {
+                    acc.geodesic_step(&jet, l)
+                };
             }
         }
-        KinematicsMode::Exact => {
-            let jet = |m: &Message<T>| AttitudeJet {
-                r: m.state.attitude,
-                w: m.state.angular_velocity,
-                w_dot: params.angular_acceleration(&m.state.angular_velocity, &m.torque),
-            };
-            let mut acc = jet(first);
-            for (m, &l) in rest {
-                acc = acc.geodesic_step(&jet(m), l);
-            }
-            out.attitude = acc.r;
-            out.angular_velocity = acc.w;
-            out.angular_acceleration = acc.w_dot;
-        }
+    }
+    if mode == KinematicsMode::Exact {
+        out.attitude = acc.r;
+        out.angular_velocity = acc.w;
+        out.angular_acceleration = acc.w_dot;
     }
 
-    let finite = vtol_so3::all_finite(out.attitude.matrix())
-        && [
-            out.angular_velocity,
-            out.angular_acceleration,
-            out.torque,
-            out.position,
-            out.velocity,
-            out.feedforward,
-            out.feedforward_dot,
-            out.feedforward_ddot,
-        ]
-        .iter()
-        .all(vtol_so3::all_finite);
+    let finite = all_finite_parts(&[
+        out.attitude.matrix().as_slice(),
+        out.angular_velocity.as_slice(),
+        out.angular_acceleration.as_slice(),
+        out.torque.as_slice(),
+        out.position.as_slice(),
+        out.velocity.as_slice(),
+        out.feedforward.as_slice(),
+        out.feedforward_dot.as_slice(),
+        out.feedforward_ddot.as_slice(),
+    ]);
     if finite {
         Ok(out)
     } else {

@@ -194,6 +194,11 @@ pub(crate) fn no_force<T: RealField + Copy>(
     None
 }
 
+/// The fewest vehicles for which the parallel stage arithmetic is used (below, a rayon
+/// split costs more than the ~0.1–0.2 µs of arithmetic per vehicle it spreads).
+#[cfg(feature = "parallel")]
+pub(crate) const PARALLEL_MIN_VEHICLES: usize = 128;
+
 /// Runs the stages of `tab` for `n` coupled vehicles. `ks[i]` receives vehicle `i`'s
 /// stage rates; `stage` and `inputs` are scratch of length `n`. `force(t, i, state)` is
 /// an optional external force on vehicle `i` (`None`: the plain [`rhs`]). The caller has
@@ -210,21 +215,53 @@ fn run_stages<T, E, C, F, const W: usize>(
     inputs: &mut [Inputs<T>],
     control: &mut C,
     force: &mut F,
+    parallel: bool,
 ) -> Result<(), StepError<E>>
 where
     T: RealField + Copy,
     C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
     F: FnMut(T, usize, &VehicleState<T>) -> Option<Vector3<T>>,
 {
+    #[cfg(feature = "parallel")]
+    let parallel = parallel && stage.len() >= PARALLEL_MIN_VEHICLES;
+    #[cfg(not(feature = "parallel"))]
+    let _ = parallel;
     for s in 0..tab.stages {
         let (row, cs) = (&tab.a[s], tab.c[s]);
-        for ((st, x0), ki) in stage.iter_mut().zip(start).zip(ks.iter()) {
-            *st = apply(x0, &combine(row, ki, s, dt));
+        #[cfg(feature = "parallel")]
+        if parallel {
+            use rayon::prelude::*;
+            stage
+                .par_iter_mut()
+                .zip(start.par_iter())
+                .zip(ks.par_iter())
+                .with_min_len(PARALLEL_MIN_VEHICLES / 2)
+                .for_each(|((st, x0), ki)| *st = apply(x0, &combine(row, ki, s, dt)));
+        }
+        if !parallel {
+            for ((st, x0), ki) in stage.iter_mut().zip(start).zip(ks.iter()) {
+                *st = apply(x0, &combine(row, ki, s, dt));
+            }
         }
         let ts = t + dt * k::<T>(cs);
         control(ts, stage, inputs).map_err(StepError::Control)?;
         for (i, u) in inputs.iter().enumerate() {
             check_inputs(u).map_err(|what| DynamicsError::VehicleNonFinite { vehicle: i, what })?;
+        }
+        // The rates; only the plain `step` (no force closure) asks for `parallel`.
+        #[cfg(feature = "parallel")]
+        if parallel {
+            use rayon::prelude::*;
+            ks.par_iter_mut()
+                .zip(params.par_iter())
+                .zip(stage.par_iter())
+                .zip(inputs.par_iter())
+                .with_min_len(PARALLEL_MIN_VEHICLES / 2)
+                .for_each(|(((ki, p), st), u)| {
+                    let theta: Vector3<T> = combine(row, ki, s, dt).fixed_rows::<3>(0).into_owned();
+                    ki[s] = tangent(p, st, &theta, u, None);
+                });
+            continue;
         }
         for (i, (((ki, p), st), u)) in ks
             .iter_mut()
@@ -293,6 +330,7 @@ where
         &mut inputs,
         &mut multi,
         &mut no_force,
+        false,
     )
     .map_err(|e| match e {
         StepError::Dynamics(DynamicsError::VehicleNonFinite { what, .. }) => {

@@ -22,6 +22,8 @@ pub struct MultiStepper<T: RealField + Copy> {
     ks: Vec<[Tangent<T>; 4]>,
     stage: Vec<VehicleState<T>>,
     inputs: Vec<Inputs<T>>,
+    /// Run the per-vehicle stage arithmetic on rayon's pool (feature `parallel`).
+    parallel: bool,
 }
 
 impl<T: RealField + Copy> MultiStepper<T> {
@@ -36,7 +38,22 @@ impl<T: RealField + Copy> MultiStepper<T> {
             ks: vec![[Tangent::zeros(); 4]; n],
             stage: vec![rest; n],
             inputs: vec![zero; n],
+            parallel: false,
         }
+    }
+
+    /// With `on`, [`MultiStepper::step`] computes the vehicles' stage states and rates in
+    /// parallel (rayon's global pool). Each vehicle's arithmetic is unchanged, so results
+    /// are bit-identical to the sequential path. [`MultiStepper::step_with_force`] stays
+    /// sequential (its force closure is `FnMut`).
+    #[cfg(feature = "parallel")]
+    pub fn set_parallel(&mut self, on: bool) {
+        self.parallel = on;
+    }
+
+    /// Whether the stage arithmetic runs in parallel.
+    pub fn parallel(&self) -> bool {
+        self.parallel
     }
 
     /// The number of vehicles `n`.
@@ -79,7 +96,17 @@ impl<T: RealField + Copy> MultiStepper<T> {
     where
         C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
     {
-        self.advance(method, params, states, t, dt, &mut inputs, &mut no_force)
+        let parallel = self.parallel;
+        self.advance(
+            method,
+            params,
+            states,
+            t,
+            dt,
+            &mut inputs,
+            &mut no_force,
+            parallel,
+        )
     }
 
     /// [`MultiStepper::step`] with an external inertial force on every vehicle's centre
@@ -104,7 +131,7 @@ impl<T: RealField + Copy> MultiStepper<T> {
         F: FnMut(T, usize, &VehicleState<T>) -> Vector3<T>,
     {
         let mut some = |t: T, i: usize, s: &VehicleState<T>| Some(force(t, i, s));
-        self.advance(method, params, states, t, dt, &mut inputs, &mut some)
+        self.advance(method, params, states, t, dt, &mut inputs, &mut some, false)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -117,6 +144,7 @@ impl<T: RealField + Copy> MultiStepper<T> {
         dt: T,
         inputs: &mut C,
         force: &mut F,
+        parallel: bool,
     ) -> Result<(), StepError<E>>
     where
         C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
@@ -141,8 +169,29 @@ impl<T: RealField + Copy> MultiStepper<T> {
             &mut self.inputs,
             inputs,
             force,
+            parallel,
         )?;
         // Final combination into the stage buffer; commit only if every vehicle is finite.
+        #[cfg(feature = "parallel")]
+        if parallel && self.stage.len() >= super::PARALLEL_MIN_VEHICLES {
+            use rayon::prelude::*;
+            self.stage
+                .par_iter_mut()
+                .zip(states.par_iter())
+                .zip(self.ks.par_iter())
+                .with_min_len(super::PARALLEL_MIN_VEHICLES / 2)
+                .for_each(|((st, x0), ki)| {
+                    *st = apply(x0, &combine(&tab.b, ki, tab.stages, dt));
+                });
+            for (vehicle, st) in self.stage.iter().enumerate() {
+                check_state(st).map_err(|_| DynamicsError::VehicleNonFinite {
+                    vehicle,
+                    what: super::STATE_AFTER_STEP,
+                })?;
+            }
+            states.copy_from_slice(&self.stage);
+            return Ok(());
+        }
         for (vehicle, ((st, x0), ki)) in self
             .stage
             .iter_mut()
