@@ -666,9 +666,14 @@ impl<T: RealField + Copy> Agents<T> {
     }
 
     /// Applies the losses due at `t` (the start of a control period).
+    ///
+    /// The formation's time is accumulated step by step, so a loss scheduled at an exact
+    /// multiple of the step would otherwise wait one step for round-off: times within
+    /// `√ε · max(1, |t|)` of `t` count as due.
     fn apply_losses(&mut self, t: T, states: &[VehicleState<T>]) -> Result<(), FormationError> {
+        let slack = T::default_epsilon().sqrt() * t.abs().max(T::one());
         while let Some(&(time, slot, e)) = self.losses.get(self.next_loss) {
-            if time > t {
+            if time > t + slack {
                 break;
             }
             self.next_loss += 1;

@@ -150,8 +150,9 @@ fn parent_loss_two_parent_follower_still_converges() {
     let st = f.status(3).unwrap();
     assert_eq!(st.active_parents, 1);
     assert!(st.orphaned_at.is_none() && !f.orphaned(3));
-    // The loss takes effect at the first period starting at or after 5 s (the step
-    // times accumulate round-off, so that is the step starting at 5 s or 5.01 s).
+    // The loss takes effect at the first period starting at or after 5 s: the step that
+    // starts at 5 s, although 500 additions of 0.01 leave the clock a few ulps off 5
+    // (the formation counts times within √ε of a step start as due).
     match f.events() {
         [
             FaultEvent::ParentDropped {
@@ -159,7 +160,7 @@ fn parent_loss_two_parent_follower_still_converges() {
                 child: 3,
                 parent: 2,
             },
-        ] => assert!((5.0..=5.01 + 1e-9).contains(time), "{time}"),
+        ] => assert!((*time - 5.0).abs() < 1e-9, "{time}"),
         other => panic!("{other:?}"),
     }
     // Follower 3 reaches p_0 + d_30 through parent 1 alone: Theorem 2 on the reduced

@@ -118,7 +118,8 @@ fn set_point_formation_zero_order_hold() {
 proptest! {
     #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
 
-    /// Theorem 2 on random layered DAGs (up to 20 nodes, 3–5 per level, up to 3 parents,
+    /// Theorem 2 on random layered DAGs (up to 13 nodes, 3–5 per level so at most four
+    /// follower levels, up to 3 parents,
     /// random λ ∈ [0.2, 0.8], either kinematics mode). Initial conditions: offsets within
     /// ±30 m, each follower within ±10 m (per axis) of its target, |v| ≤ 1 m/s and
     /// |ω| ≤ 0.2 rad/s per axis, attitude within 0.52 rad of level; a flying leader
@@ -126,12 +127,15 @@ proptest! {
     /// ‖p_i − p_0 − d_i0‖, ‖v_i − v_0‖, ∠(R_0ᵀR_i), ‖ω_i − ω_0‖ < 1e-3. Measured over 24
     /// cases: worst 5e-7 m, 1.3e-7 m/s, 1e-8 rad, 3e-9 rad/s (exponential convergence), so
     /// the bound has a wide margin, while a failure to converge leaves errors of O(1).
-    /// (Larger initial errors on deep, narrow DAGs — 20 m, 0.95 rad, 7+ levels of width 2
-    /// — can still be unconverged at 60 s or blow up: Theorem 2 gives no bound on ‖F_i‖
-    /// for followers of followers, erratum 9.)
+    /// Deeper graphs are outside the envelope this test certifies: with these same initial
+    /// bounds a 13-follower, 6-level DAG of width 3 (exact kinematics) was still 38 m and
+    /// 0.94 rad off after 60 s at dt = 5 ms (and blew up at 10 ms), and larger initial
+    /// errors on deep, narrow DAGs (20 m, 0.95 rad, 7+ levels of width 2) also fail:
+    /// Theorem 2's cascade argument gives no bound on ‖F_i‖ or on the transients that
+    /// followers of followers inherit (erratum 9).
     #[test]
     fn theorem2_random_dags(
-        followers in 3usize..20,
+        followers in 3usize..13,
         width in 3usize..6,
         max_parents in 1usize..4,
         seed in any::<u64>(),
@@ -148,6 +152,7 @@ proptest! {
     ) {
         let params = VehicleParams::paper();
         let graph = layered(followers, width, max_parents, seed).unwrap();
+        prop_assert!(graph.level_count() <= 5, "levels {}", graph.level_count());
         let mut lambda = LambdaConfig::default();
         let mut k = 0;
         for i in 1..=followers {

@@ -49,12 +49,13 @@ fn shipped_parent_loss_scenario_still_converges() {
         );
         assert_eq!(f.orphaned_at_s, None);
     }
-    // The drop is recorded once, at the first control period at or after 10 s.
+    // The drop is recorded once, at the control period that starts at 10 s (the clock is
+    // accumulated step by step, so it reads 10 s only to within round-off).
     let drops: Vec<&FaultEvent> = sum.fault_events.iter().collect();
     assert!(
         matches!(
             drops.as_slice(),
-            [FaultEvent::ParentDropped { time, child: 3, parent: 2 }] if (10.0..10.0 + 0.002).contains(time)
+            [FaultEvent::ParentDropped { time, child: 3, parent: 2 }] if (*time - 10.0).abs() < 1e-9
         ),
         "{drops:?}"
     );
@@ -73,7 +74,8 @@ fn follower_without_parent_is_reported_not_a_panic() {
     let sum = &r.summary;
     assert_eq!(sum.orphans(), vec![1], "{}", sum.table());
     let t = sum.followers[0].orphaned_at_s.unwrap_or(f64::NAN);
-    assert!((5.0..5.01).contains(&t), "orphaned at {t}");
+    // At the step starting at 5 s, up to the clock's accumulated round-off.
+    assert!((t - 5.0).abs() < 1e-9, "orphaned at {t}");
     assert_eq!(sum.errors.len(), 1);
     assert!(
         sum.errors[0].starts_with("follower 1 orphaned"),
