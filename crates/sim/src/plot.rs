@@ -235,6 +235,37 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, agents: &[usiz
     Ok(())
 }
 
+/// A thick polyline split at its local extrema in y. plotters joins the segments of a
+/// wide `LineSeries` with unclipped miter corners, which at the sharp spikes of the torque
+/// transients shoot far beyond the data (and out of the panel). Between extrema, t and y
+/// are both monotone, so every corner is at least 90° and its miter at most √2 half-widths;
+/// at an extremum the line is broken, so no spike gets a miter at all.
+fn segments(
+    points: impl Iterator<Item = (f64, f64)>,
+    style: ShapeStyle,
+) -> Vec<PathElement<(f64, f64)>> {
+    let mut out = Vec::new();
+    let mut run: Vec<(f64, f64)> = Vec::new();
+    let mut rising: Option<bool> = None;
+    for p in points {
+        if let Some(&q) = run.last() {
+            if p.1 != q.1 {
+                let up = p.1 > q.1;
+                if rising.is_some_and(|r| r != up) && run.len() > 1 {
+                    out.push(PathElement::new(std::mem::take(&mut run), style));
+                    run.push(q);
+                }
+                rising = Some(up);
+            }
+        }
+        run.push(p);
+    }
+    if run.len() > 1 {
+        out.push(PathElement::new(run, style));
+    }
+    out
+}
+
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     log: &Log,
@@ -305,7 +336,7 @@ fn draw_panel<DB: DrawingBackend>(
             .map_err(err)?;
         for &a in agents {
             chart
-                .draw_series(LineSeries::new(series(a), agent_colour(a).stroke_width(2)))
+                .draw_series(segments(series(a), agent_colour(a).stroke_width(2)))
                 .map_err(err)?;
         }
         if let Some(th) = p.threshold {
@@ -335,7 +366,7 @@ fn draw_panel<DB: DrawingBackend>(
             .map_err(err)?;
         for &a in agents {
             chart
-                .draw_series(LineSeries::new(series(a), agent_colour(a).stroke_width(2)))
+                .draw_series(segments(series(a), agent_colour(a).stroke_width(2)))
                 .map_err(err)?;
         }
     }
