@@ -248,15 +248,15 @@ fn segments(
     let mut run: Vec<(f64, f64)> = Vec::new();
     let mut rising: Option<bool> = None;
     for p in points {
-        if let Some(&q) = run.last() {
-            if p.1 != q.1 {
-                let up = p.1 > q.1;
-                if rising.is_some_and(|r| r != up) && run.len() > 1 {
-                    out.push(PathElement::new(std::mem::take(&mut run), style));
-                    run.push(q);
-                }
-                rising = Some(up);
+        if let Some(&q) = run.last()
+            && p.1 != q.1
+        {
+            let up = p.1 > q.1;
+            if rising.is_some_and(|r| r != up) && run.len() > 1 {
+                out.push(PathElement::new(std::mem::take(&mut run), style));
+                run.push(q);
             }
+            rising = Some(up);
         }
         run.push(p);
     }
