@@ -10,20 +10,8 @@
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let text = include_str!("../scenarios/paper_formation.toml");
-    match vtol::sim::run_scenario_text(text, None, &mut |_| true) {
-        Ok(job) => {
-            print!("{}", job.run.summary.table());
-            println!(
-                "wrote {} files to {}/",
-                job.written.files.len(),
-                job.dir.display()
-            );
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("paper_formation: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    vtol::sim::run_example(
+        "paper_formation",
+        include_str!("../scenarios/paper_formation.toml"),
+    )
 }

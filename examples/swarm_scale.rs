@@ -8,42 +8,13 @@
 
 use std::time::Instant;
 
-use nalgebra::Vector3;
-use vtol::control::Gains;
-use vtol::dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
-use vtol::formation::{Formation, FormationConfig, layered};
-use vtol::so3::exp;
+use vtol::formation::{Formation, layered_swarm};
 
 const DT: f64 = 0.01;
 
 fn formation(n: usize) -> Formation<f64> {
-    let width = n.div_ceil(5).max(1);
-    let graph = layered(n, width, 3, 2018).expect("valid layout");
-    let side = (n as f64).sqrt().ceil() as usize;
-    let offsets: Vec<_> = (0..n)
-        .map(|k| Vector3::new((k % side) as f64 * 5.0, (k / side) as f64 * 5.0, -10.0))
-        .collect();
-    let followers: Vec<_> = offsets
-        .iter()
-        .map(|d| {
-            VehicleState::at_rest(
-                d + Vector3::new(1.0, -1.0, 2.0),
-                exp(&Vector3::new(0.1, 0.1, 0.2)),
-            )
-        })
-        .collect();
-    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
-    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
-    let cfg = FormationConfig::new(
-        VehicleParams::paper(),
-        Gains::paper(),
-        43.3,
-        leader,
-        Box::new(SinusoidalTorque::paper()),
-        graph,
-        followers,
-        offsets,
-    );
+    let columns = (n as f64).sqrt().ceil() as usize;
+    let cfg = layered_swarm(n, n.div_ceil(5).max(1), columns, 2018).expect("valid layout");
     Formation::new(cfg).expect("valid formation")
 }
 

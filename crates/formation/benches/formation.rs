@@ -5,40 +5,10 @@
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use nalgebra::Vector3;
-use vtol_control::Gains;
-use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
-use vtol_formation::{Formation, FormationConfig, layered};
-use vtol_so3::exp;
+use vtol_formation::{Formation, layered_swarm};
 
 fn formation(n: usize) -> Formation<f64> {
-    let params = VehicleParams::paper();
-    let graph = layered(n, 10, 3, 7).expect("valid layout");
-    let offsets: Vec<_> = (0..n)
-        .map(|k| Vector3::new((k % 10) as f64 * 5.0, (k / 10) as f64 * 5.0, -10.0))
-        .collect();
-    let followers: Vec<_> = offsets
-        .iter()
-        .map(|d| {
-            VehicleState::at_rest(
-                d + Vector3::new(1.0, -1.0, 2.0),
-                exp(&Vector3::new(0.1, 0.1, 0.2)),
-            )
-        })
-        .collect();
-    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
-    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
-    let cfg = FormationConfig::new(
-        params,
-        Gains::paper(),
-        43.3,
-        leader,
-        Box::new(SinusoidalTorque::paper()),
-        graph,
-        followers,
-        offsets,
-    );
-    Formation::new(cfg).expect("valid formation")
+    Formation::new(layered_swarm(n, 10, 10, 7).expect("valid layout")).expect("valid formation")
 }
 
 fn bench(c: &mut Criterion) {
@@ -74,31 +44,7 @@ fn bench_parallel(c: &mut Criterion) {
 }
 
 fn wide(n: usize) -> Formation<f64> {
-    let graph = layered(n, n.div_ceil(5), 3, 7).expect("valid layout");
-    let offsets: Vec<_> = (0..n)
-        .map(|k| Vector3::new((k % 100) as f64 * 5.0, (k / 100) as f64 * 5.0, -10.0))
-        .collect();
-    let followers: Vec<_> = offsets
-        .iter()
-        .map(|d| {
-            VehicleState::at_rest(
-                d + Vector3::new(1.0, -1.0, 2.0),
-                exp(&Vector3::new(0.1, 0.1, 0.2)),
-            )
-        })
-        .collect();
-    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
-    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
-    let cfg = FormationConfig::new(
-        VehicleParams::paper(),
-        Gains::paper(),
-        43.3,
-        leader,
-        Box::new(SinusoidalTorque::paper()),
-        graph,
-        followers,
-        offsets,
-    );
+    let cfg = layered_swarm(n, n.div_ceil(5), 100, 7).expect("valid layout");
     Formation::new(cfg).expect("valid formation")
 }
 

@@ -12,6 +12,7 @@ pub mod formation;
 pub mod graph;
 pub mod message;
 mod rng;
+pub mod swarm;
 pub mod virtual_leader;
 pub mod weights;
 
@@ -23,6 +24,7 @@ pub use formation::{
 };
 pub use graph::{Edge, Graph, GraphError, layered};
 pub use message::Message;
+pub use swarm::layered_swarm;
 pub use virtual_leader::{KinematicsMode, VirtualLeader, VirtualLeaderError, virtual_leader};
 pub use weights::{
     DEFAULT_LAMBDA, EdgeWeights, LambdaConfig, LambdaOverride, WeightError, gamma_row,

@@ -19,7 +19,7 @@ pub mod sweep;
 
 pub use error::{OutputError, RunError, ScenarioError};
 pub use log::{Log, LogRow};
-pub use pipeline::{Job, SimError, run_scenario_text};
+pub use pipeline::{Job, SimError, run_example, run_scenario_text};
 pub use runner::{Progress, Run, run, run_with_progress};
 pub use scenario::Scenario;
 pub use summary::{FollowerSummary, Summary};

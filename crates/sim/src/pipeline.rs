@@ -75,3 +75,24 @@ pub fn run_scenario_text(
         written,
     })
 }
+
+/// The front door of the shipped examples: runs a scenario's text into `out/<name>`,
+/// prints the summary table and where the files went, or the error on stderr under
+/// `label`. Returns the process exit code.
+pub fn run_example(label: &str, text: &str) -> std::process::ExitCode {
+    match run_scenario_text(text, None, &mut |_| true) {
+        Ok(job) => {
+            print!("{}", job.run.summary.table());
+            println!(
+                "wrote {} files to {}/",
+                job.written.files.len(),
+                job.dir.display()
+            );
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("{label}: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! A ready-made swarm on a random layered DAG (Fig. 3), for benchmarks, scaling studies
+//! and examples: one set-up instead of a copy in each of them.
+
+use nalgebra::Vector3;
+use vtol_control::Gains;
+use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
+use vtol_so3::exp;
+
+use crate::formation::FormationConfig;
+use crate::graph::{GraphError, layered};
+
+/// `followers` paper vehicles (Section V) over `layered(followers, width, 3, seed)`, tracking
+/// the Section V-B leader (`f0 = 43.3 N`, sinusoidal torque, `v0 = [0.45, 0.55, 0.5]` m/s).
+/// Offsets form a grid of `columns` followers per row, 5 m apart and 10 m above the
+/// leader; each follower starts at rest, 2.4 m and 0.24 rad from its slot.
+pub fn layered_swarm(
+    followers: usize,
+    width: usize,
+    columns: usize,
+    seed: u64,
+) -> Result<FormationConfig<f64>, GraphError> {
+    let graph = layered(followers, width, 3, seed)?;
+    let columns = columns.max(1);
+    let offsets: Vec<_> = (0..followers)
+        .map(|k| {
+            Vector3::new(
+                (k % columns) as f64 * 5.0,
+                (k / columns) as f64 * 5.0,
+                -10.0,
+            )
+        })
+        .collect();
+    let start = exp(&Vector3::new(0.1, 0.1, 0.2));
+    let states = offsets
+        .iter()
+        .map(|d| VehicleState::at_rest(d + Vector3::new(1.0, -1.0, 2.0), start))
+        .collect();
+    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
+    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
+    Ok(FormationConfig::new(
+        VehicleParams::paper(),
+        Gains::paper(),
+        43.3,
+        leader,
+        Box::new(SinusoidalTorque::paper()),
+        graph,
+        states,
+        offsets,
+    ))
+}
