@@ -207,11 +207,17 @@ pub fn rhs<T: RealField + Copy>(
     state: &VehicleState<T>,
     inputs: &Inputs<T>,
 ) -> StateDerivative<T> {
-    let e3 = Vector3::z();
-    let b3 = state.attitude * e3;
+    // `R e₃` is the third column of `R`; `g e₃ − (f/m) R e₃` written out (a generic
+    // product with `e₃` would multiply by its zeros).
+    let r = state.attitude.matrix();
+    let f_m = inputs.thrust / params.mass;
     StateDerivative {
         position_dot: state.velocity,
-        velocity_dot: e3 * params.gravity - b3 * (inputs.thrust / params.mass),
+        velocity_dot: Vector3::new(
+            -(r[(0, 2)] * f_m),
+            -(r[(1, 2)] * f_m),
+            params.gravity - r[(2, 2)] * f_m,
+        ),
         body_rate: state.angular_velocity,
         angular_acceleration: params.angular_acceleration(&state.angular_velocity, &inputs.torque),
     }

@@ -4,7 +4,7 @@ mod common;
 
 use common::{asymmetric, tumbling};
 use nalgebra::Vector3;
-use vtol_dynamics::{Inputs, rhs, rhs_with_force};
+use vtol_dynamics::{Inputs, VehicleState, rhs, rhs_with_force};
 
 #[test]
 fn rhs_matches_eq_1_by_hand() {
@@ -42,4 +42,35 @@ fn external_force_adds_force_over_mass() {
         (a.position_dot, a.angular_acceleration),
         (b.position_dot, b.angular_acceleration)
     );
+}
+
+/// `VehicleState::is_finite` (the integrators' fast path for non-finite states): every one
+/// of the 18 entries set to NaN, +∞ or −∞ must be caught, and huge finite entries must not
+/// be.
+#[test]
+fn state_is_finite_checks_every_entry() {
+    fn entries(x: &mut VehicleState<f64>) -> Vec<&mut f64> {
+        let mut v: Vec<&mut f64> = Vec::new();
+        v.extend(x.position.iter_mut());
+        v.extend(x.velocity.iter_mut());
+        v.extend(x.angular_velocity.iter_mut());
+        v.extend(x.attitude.matrix_mut_unchecked().iter_mut());
+        v
+    }
+    let x0 = tumbling();
+    assert!(x0.is_finite());
+    let n = entries(&mut x0.clone()).len();
+    assert_eq!(n, 18);
+    for i in 0..n {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let mut x = x0;
+            *entries(&mut x).remove(i) = bad;
+            assert!(!x.is_finite(), "entry {i} = {bad} not caught");
+        }
+    }
+    let mut huge = x0;
+    for e in entries(&mut huge) {
+        *e = f64::MAX;
+    }
+    assert!(huge.is_finite());
 }

@@ -5,36 +5,61 @@ use nalgebra::{Matrix3, RealField, Rotation3, Vector3};
 use crate::hat::vee_antisymmetric;
 use crate::scalar::c;
 
-/// Below this angle (rad) `exp` and `log` use their Taylor series. At θ = 1e-4 the first
-/// omitted terms (θ⁶/5040 in `exp`, 5x⁶/112 in `log`) are ~1e-26, far below `f64`
-/// round-off; the closed forms have no cancellation above it.
+/// Below this angle (rad) `log` uses its Taylor series. At θ = 1e-4 the first omitted
+/// term (5x⁶/112) is ~1e-26, far below `f64` round-off; the closed form has no
+/// cancellation above it.
 pub(crate) fn small_angle<T: RealField + Copy>() -> T {
     c(1e-4)
 }
 
-/// `exp(ω̂)` by Rodrigues' formula `I + (sin θ/θ) ω̂ + ((1 − cos θ)/θ²) ω̂²`, θ = ‖ω‖
-/// (eq. (10) with `ω = θ n`).
+/// Below this angle (rad) `exp` uses the Taylor series of its coefficients (see
+/// [`exp_coefficients`]): 0.12 rad covers the stage increments `h ω` of Lie-group
+/// integrators (`h = 10 ms` up to 12 rad/s) without trigonometric calls.
+const EXP_SERIES_ANGLE: f64 = 0.12;
+
+/// The Rodrigues coefficients `(sin θ/θ, (1 − cos θ)/θ²)` from `θ² = ‖ω‖²`.
 ///
-/// Both coefficients come from one `sin_cos(θ/2)`: `sin θ/θ = sin(θ/2) cos(θ/2)/(θ/2)` and
-/// `(1 − cos θ)/θ² = ½ (sin(θ/2)/(θ/2))²`, neither of which cancels; below θ = 1e-4 both
-/// use their Taylor series. `ω̂² = ω ωᵀ − θ² I` is expanded entry by entry.
+/// Below θ = [`EXP_SERIES_ANGLE`] their Taylor series through θ⁸,
+/// `sin θ/θ = Σₖ (−θ²)ᵏ/(2k+1)!` and `(1 − cos θ)/θ² = Σₖ (−θ²)ᵏ/(2k+2)!`, k ≤ 4, in
+/// Horner form. The first omitted terms at θ = 0.12 are `θ¹⁰/11! = 1.6e-17` and
+/// `θ¹⁰/12! = 1.3e-18`, below half an ulp of the coefficients (≥ 0.49, ulp ≥ 5.5e-17), so
+/// the series is as accurate as the closed form; the Horner sums add < 0.6 ulp.
 ///
-/// Defined for every finite `ω` (angles beyond π wrap); a non-finite `ω` gives a
-/// non-finite matrix, which callers should reject with [`crate::all_finite`].
+/// Above, both come from one `sin_cos(θ/2)`: `sin θ/θ = sin(θ/2) cos(θ/2)/(θ/2)` and
+/// `(1 − cos θ)/θ² = ½ (sin(θ/2)/(θ/2))²`, neither of which cancels.
 #[inline]
-pub fn exp<T: RealField + Copy>(omega: &Vector3<T>) -> Rotation3<T> {
-    let theta2 = omega.norm_squared();
-    let (a, b) = if theta2 < small_angle::<T>() * small_angle::<T>() {
-        (
-            T::one() - theta2 / c(6.0) + theta2 * theta2 / c(120.0),
-            c::<T>(0.5) - theta2 / c(24.0) + theta2 * theta2 / c(720.0),
-        )
+fn exp_coefficients<T: RealField + Copy>(theta2: T) -> (T, T) {
+    let cut: T = c(EXP_SERIES_ANGLE);
+    if theta2 < cut * cut {
+        let x = theta2;
+        let a = T::one()
+            + x * (c::<T>(-1.0 / 6.0)
+                + x * (c::<T>(1.0 / 120.0)
+                    + x * (c::<T>(-1.0 / 5040.0) + x * c::<T>(1.0 / 362880.0))));
+        let b = c::<T>(0.5)
+            + x * (c::<T>(-1.0 / 24.0)
+                + x * (c::<T>(1.0 / 720.0)
+                    + x * (c::<T>(-1.0 / 40320.0) + x * c::<T>(1.0 / 3628800.0))));
+        (a, b)
     } else {
         let half = theta2.sqrt() / c(2.0);
         let (sh, ch) = half.sin_cos();
         let s = sh / half;
         (s * ch, c::<T>(0.5) * s * s)
-    };
+    }
+}
+
+/// `exp(ω̂)` by Rodrigues' formula `I + (sin θ/θ) ω̂ + ((1 − cos θ)/θ²) ω̂²`, θ = ‖ω‖
+/// (eq. (10) with `ω = θ n`).
+///
+/// The coefficients come from [`exp_coefficients`] (a Taylor series below 0.12 rad, one
+/// `sin_cos(θ/2)` above). `ω̂² = ω ωᵀ − θ² I` is expanded entry by entry.
+///
+/// Defined for every finite `ω` (angles beyond π wrap); a non-finite `ω` gives a
+/// non-finite matrix, which callers should reject with [`crate::all_finite`].
+#[inline]
+pub fn exp<T: RealField + Copy>(omega: &Vector3<T>) -> Rotation3<T> {
+    let (a, b) = exp_coefficients(omega.norm_squared());
     rodrigues(omega, a, b)
 }
 
@@ -163,4 +188,51 @@ fn rodrigues<T: RealField + Copy>(w: &Vector3<T>, a: T, b: T) -> Rotation3<T> {
         byz + ax,
         one - (bxx + byy),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The series branch of [`exp_coefficients`] against the closed forms `sin θ/θ` and
+    /// `2 sin²(θ/2)/θ²` (libm, each within ~1 ulp) over the whole series range, up to the
+    /// cut-off. Both sides round to ≲ 1.5 ulp of values in (0.49, 1], so 3 ulps of 1
+    /// (3.3e-16) bounds an honest difference; dropping the θ⁸ terms would be off by
+    /// `θ⁸/9! = 1.2e-13` at the cut-off and fail.
+    #[test]
+    fn exp_series_matches_closed_form() {
+        let cut = EXP_SERIES_ANGLE;
+        for i in 1..=2000 {
+            let theta = cut * (i as f64 / 2000.0) * (1.0 - 1e-12);
+            let (a, b) = exp_coefficients(theta * theta);
+            let half = theta / 2.0;
+            let a_ref = theta.sin() / theta;
+            let b_ref = 2.0 * (half.sin() / theta).powi(2);
+            assert!((a - a_ref).abs() <= 3.3e-16, "θ {theta}: a {a} vs {a_ref}");
+            assert!((b - b_ref).abs() <= 3.3e-16, "θ {theta}: b {b} vs {b_ref}");
+        }
+    }
+
+    /// Continuity at the cut-off: the two branches 1e-15 rad apart agree to 3 ulps of 1
+    /// (the true change of either coefficient over 2e-15 rad is < 1e-16).
+    #[test]
+    fn exp_coefficients_continuous_at_the_cut_off() {
+        let (lo, hi) = (EXP_SERIES_ANGLE - 1e-15, EXP_SERIES_ANGLE + 1e-15);
+        let (a0, b0) = exp_coefficients(lo * lo);
+        let (a1, b1) = exp_coefficients(hi * hi);
+        assert!(lo * lo < EXP_SERIES_ANGLE * EXP_SERIES_ANGLE);
+        assert!(hi * hi >= EXP_SERIES_ANGLE * EXP_SERIES_ANGLE);
+        assert!((a0 - a1).abs() <= 3.3e-16, "{a0} vs {a1}");
+        assert!((b0 - b1).abs() <= 3.3e-16, "{b0} vs {b1}");
+    }
+
+    /// `f32` takes the same series (the cut-off is only tighter than needed there).
+    #[test]
+    fn exp_series_f32() {
+        let theta = 0.1f32;
+        let (a, b) = exp_coefficients(theta * theta);
+        // f32 round-off: a few ulps of 1 (1.2e-7 each).
+        assert!((a - theta.sin() / theta).abs() < 4e-7);
+        assert!((b - 2.0 * ((theta / 2.0).sin() / theta).powi(2)).abs() < 4e-7);
+    }
 }

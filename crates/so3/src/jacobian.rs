@@ -25,10 +25,10 @@ const SERIES_ANGLE: f64 = 0.3;
 
 /// Horner evaluation of `Σ cₖ xᵏ`.
 fn poly<T: RealField + Copy>(x: T, coeffs: &[f64]) -> T {
-    coeffs
-        .iter()
-        .rev()
-        .fold(T::zero(), |acc, &k| acc * x + c(k))
+    match coeffs.split_last() {
+        Some((&last, rest)) => rest.iter().rev().fold(c(last), |acc, &k| acc * x + c(k)),
+        None => T::zero(),
+    }
 }
 
 /// `B(θ) = (1 − cos θ)/θ²`.
@@ -71,9 +71,10 @@ fn coeff_c<T: RealField + Copy>(theta: T, theta2: T) -> T {
     }
 }
 
-/// `D(θ) = 1/θ² − cos(θ/2)/(2θ sin(θ/2))`.
-fn coeff_d<T: RealField + Copy>(theta: T, theta2: T) -> T {
-    if theta < c(SERIES_ANGLE) {
+/// `D(θ) = 1/θ² − cos(θ/2)/(2θ sin(θ/2))`, from `θ²` alone (no square root or trig in
+/// the series branch).
+fn coeff_d<T: RealField + Copy>(theta2: T) -> T {
+    if theta2 < c::<T>(SERIES_ANGLE) * c(SERIES_ANGLE) {
         poly(
             theta2,
             &[
@@ -86,6 +87,7 @@ fn coeff_d<T: RealField + Copy>(theta: T, theta2: T) -> T {
             ],
         )
     } else {
+        let theta = theta2.sqrt();
         let half = theta / c(2.0);
         T::one() / theta2 - half.cos() / (c::<T>(2.0) * theta * half.sin())
     }
@@ -145,10 +147,19 @@ pub fn left_jacobian<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
 
 /// Inverse right Jacobian `J_r⁻¹(u) = I + ½ û + D û²` (for ‖u‖ < 2π).
 pub fn right_jacobian_inv<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
-    let theta2 = u.norm_squared();
-    let theta = theta2.sqrt();
     let w = hat(u);
-    Matrix3::identity() + w * c::<T>(0.5) + w * w * coeff_d(theta, theta2)
+    Matrix3::identity() + w * c::<T>(0.5) + w * w * coeff_d(u.norm_squared())
+}
+
+/// `J_r⁻¹(u) v = v + ½ u × v + D u × (u × v)`: [`right_jacobian_inv`] applied to a vector
+/// without forming the matrix (two cross products; no square root or trig for
+/// `‖u‖ < 0.3`). This is `dexp⁻¹` in the body-frame convention `R = R₀ exp(u)`: along
+/// such a curve the body rate `ω` gives `u̇ = J_r⁻¹(u) ω`, the Lie-group integrators'
+/// coordinate ODE. Exact (the full series of `D`), not the truncated `dexp⁻¹` series.
+#[inline]
+pub fn right_jacobian_inv_mul<T: RealField + Copy>(u: &Vector3<T>, v: &Vector3<T>) -> Vector3<T> {
+    let uv = u.cross(v);
+    v + uv * c::<T>(0.5) + u.cross(&uv) * coeff_d(u.norm_squared())
 }
 
 /// Inverse left Jacobian `J_l⁻¹(u) = J_r⁻¹(−u)`.

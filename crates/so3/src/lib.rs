@@ -56,7 +56,8 @@ pub use exp_log::{angle, exp, log};
 pub use geodesic::{distance, geodesic};
 pub use hat::{hat, vee, vee_antisymmetric};
 pub use jacobian::{
-    left_jacobian, left_jacobian_inv, right_jacobian, right_jacobian_derivative, right_jacobian_inv,
+    left_jacobian, left_jacobian_inv, right_jacobian, right_jacobian_derivative,
+    right_jacobian_inv, right_jacobian_inv_mul,
 };
 pub use projection::{nearest_rotation, rotation_from_matrix};
 pub use scalar::{all_finite, to_f64};

@@ -175,11 +175,18 @@ fn log_at_exactly_pi() {
     );
 }
 
-/// Continuity across the branch switches: θ = 1e-4 (exp and log Taylor branches) and
-/// θ = 5π/6 (log's switch to the symmetric-part axis).
+/// Continuity across the branch switches: θ = 1e-4 (log's Taylor branch), θ = 0.12
+/// (exp's series branch) and θ = 5π/6 (log's switch to the symmetric-part axis).
 #[test]
 fn continuous_across_branch_thresholds() {
     let n = Vector3::new(0.48, -0.6, 0.64); // unit
+    for &eps in &[1e-15, 1e-12, 1e-8] {
+        let t = 0.12;
+        let (lo, hi) = (n * (t * (1.0 - eps)), n * (t * (1.0 + eps)));
+        // As below: the true change ≤ 2 eps t, plus a few ulps of 1 for rounding.
+        let step = 2.0 * eps * t;
+        assert!(max_diff(exp(&lo).matrix(), exp(&hi).matrix()) <= step + 1e-15);
+    }
     for &t in &[1e-4, 5.0 * PI / 6.0] {
         for &eps in &[1e-12, 1e-10, 1e-8] {
             let (lo, hi) = (n * (t * (1.0 - eps)), n * (t * (1.0 + eps)));

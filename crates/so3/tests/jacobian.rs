@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
 use vtol_so3::{
     exp, left_jacobian, left_jacobian_inv, log, right_jacobian, right_jacobian_derivative,
-    right_jacobian_inv,
+    right_jacobian_inv, right_jacobian_inv_mul,
 };
 
 /// Central-difference step.
@@ -102,6 +102,21 @@ proptest! {
     #[test]
     fn left_jacobian_inv_matches_fd(u in inner_u()) {
         prop_assert!((left_jacobian_inv(&u) - fd_left_inv(&u)).amax() < FD_TOL);
+    }
+
+    #[test]
+    fn right_jacobian_inv_mul_is_the_matrix_product(
+        u in prop_oneof![inner_u(), rotation_vector(0.0..0.3)],
+        v in prop::array::uniform3(-10.0..10.0f64),
+    ) {
+        // Same coefficient D, two cross products instead of û and û²: the sums differ by
+        // round-off of O(1) terms times ‖v‖ (≤ 17), a few ulps each: 1e-14 (1 + ‖v‖).
+        let v = Vector3::from(v);
+        let tol = 1e-14 * (1.0 + v.norm());
+        let direct = right_jacobian_inv_mul(&u, &v);
+        prop_assert!((direct - right_jacobian_inv(&u) * v).amax() < tol);
+        // And it inverts J_r: J_r(u) J_r⁻¹(u) v = v.
+        prop_assert!((right_jacobian(&u) * direct - v).amax() < tol);
     }
 
     #[test]

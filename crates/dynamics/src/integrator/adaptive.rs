@@ -5,7 +5,7 @@ use nalgebra::RealField;
 use vtol_so3::to_f64;
 
 use super::tableau::DORMAND_PRINCE;
-use super::{Tangent, check_dt, check_inputs, check_state, check_t, combine, k, single};
+use super::{Tangent, Weights, check_dt, check_inputs, check_state, check_t, combine, k, single};
 use crate::error::{DynamicsError, StepError};
 use crate::model::{Inputs, VehicleParams, VehicleState};
 
@@ -218,7 +218,7 @@ impl<T: RealField + Copy> AdaptiveStepper<T> {
             let trial = single(tab, params, state, t, h, control);
             let (next, err) = match trial {
                 Ok((next, ks)) if check_state(&next).is_ok() => {
-                    let e = combine(&tab.error, &ks, tab.stages, h);
+                    let e = combine(&Weights::new(&tab.error, tab.stages, h), &ks);
                     (Some(next), self.error_norm(state, &next, &e))
                 }
                 // A blow-up of a too-large trial step is a rejection, not an error.

@@ -17,8 +17,8 @@ mod tableau;
 
 use core::convert::Infallible;
 
-use nalgebra::{RealField, SVector, Vector3};
-use vtol_so3::{all_finite, exp, right_jacobian_inv, to_f64};
+use nalgebra::{RealField, Rotation3, SVector, Vector3};
+use vtol_so3::{all_finite, exp, right_jacobian_inv_mul, to_f64};
 
 use crate::error::{DynamicsError, StepError};
 use crate::model::{Inputs, VehicleParams, VehicleState, rhs, rhs_with_force};
@@ -78,31 +78,34 @@ fn k<T: RealField + Copy>(x: f64) -> T {
     nalgebra::convert(x)
 }
 
-/// `Err` with the first non-finite field of `state`.
+/// `Err` with the first non-finite field of `state`. The common all-finite case is one
+/// branch-free test ([`VehicleState::is_finite`]); the field is searched only on failure.
+#[inline]
 pub(crate) fn check_state<T: RealField + Copy>(
     state: &VehicleState<T>,
 ) -> Result<(), &'static str> {
-    if !all_finite(&state.position) {
+    if state.is_finite() {
+        Ok(())
+    } else if !all_finite(&state.position) {
         Err("state.position")
     } else if !all_finite(&state.velocity) {
         Err("state.velocity")
     } else if !all_finite(state.attitude.matrix()) {
         Err("state.attitude")
-    } else if !all_finite(&state.angular_velocity) {
-        Err("state.angular_velocity")
     } else {
-        Ok(())
+        Err("state.angular_velocity")
     }
 }
 
-/// `Err` with the first non-finite field of `inputs`.
+/// `Err` with the first non-finite field of `inputs` (fast path as [`check_state`]).
+#[inline]
 pub(crate) fn check_inputs<T: RealField + Copy>(inputs: &Inputs<T>) -> Result<(), &'static str> {
-    if !inputs.thrust.is_finite() {
-        Err("inputs.thrust")
-    } else if !all_finite(&inputs.torque) {
-        Err("inputs.torque")
-    } else {
+    if inputs.is_finite() {
         Ok(())
+    } else if !inputs.thrust.is_finite() {
+        Err("inputs.thrust")
+    } else {
+        Err("inputs.torque")
     }
 }
 
@@ -124,29 +127,40 @@ pub(crate) fn check_t<T: RealField + Copy>(t: T) -> Result<(), DynamicsError> {
     }
 }
 
-/// The state at local coordinates `z` (an increment `[Θ, Δp, Δv, Δω]`) around `start`.
+/// The state at local coordinates `z` (an increment `[Θ, Δp, Δv, Δω]`) around `start`:
+/// `(R₀ exp(Θ), p₀ + Δp, v₀ + Δv, ω₀ + Δω)`. Stage increments are small (`‖Θ‖ ~ h‖ω‖`),
+/// where `exp` takes its trig-free series branch; `exp(0) = I` exactly, so a zero `Θ`
+/// returns `R₀` bit for bit.
 #[inline]
 fn apply<T: RealField + Copy>(start: &VehicleState<T>, z: &Tangent<T>) -> VehicleState<T> {
-    let theta: Vector3<T> = z.fixed_rows::<3>(0).into_owned();
-    let attitude = if theta.iter().all(|x| x.is_zero()) {
-        start.attitude
-    } else {
-        start.attitude * exp(&theta)
-    };
+    let theta = Vector3::new(z[0], z[1], z[2]);
     VehicleState {
-        attitude,
-        position: start.position + z.fixed_rows::<3>(3),
-        velocity: start.velocity + z.fixed_rows::<3>(6),
-        angular_velocity: start.angular_velocity + z.fixed_rows::<3>(9),
+        attitude: compose(&start.attitude, &exp(&theta)),
+        position: start.position + Vector3::new(z[3], z[4], z[5]),
+        velocity: start.velocity + Vector3::new(z[6], z[7], z[8]),
+        angular_velocity: start.angular_velocity + Vector3::new(z[9], z[10], z[11]),
     }
 }
 
-/// The rate of the local coordinates at `state = start · exp(Θ)`: `[J_r⁻¹(Θ) ω, ṗ, v̇, ω̇]`.
+/// `a b` as three matrix–vector products `a (b eⱼ)`, column by column (what the generic
+/// product computes, in the shape the compiler vectorises best for 3×3).
+#[inline]
+fn compose<T: RealField + Copy>(a: &Rotation3<T>, b: &Rotation3<T>) -> Rotation3<T> {
+    let (a, b) = (a.matrix(), b.matrix());
+    let (a0, a1, a2) = (a.column(0), a.column(1), a.column(2));
+    let col = |j: usize| a0 * b[(0, j)] + a1 * b[(1, j)] + a2 * b[(2, j)];
+    Rotation3::from_matrix_unchecked(nalgebra::Matrix3::from_columns(&[col(0), col(1), col(2)]))
+}
+
+/// The rate of the local coordinates at `state = start · exp(Θ)`:
+/// `[J_r⁻¹(Θ) ω, ṗ, v̇, ω̇]`, with `J_r⁻¹(Θ) ω` applied as a vector
+/// ([`right_jacobian_inv_mul`], exact). `theta = None` means `Θ = 0` (the first stage of an
+/// explicit method), where `J_r⁻¹ = I`.
 #[inline]
 fn tangent<T: RealField + Copy>(
     params: &VehicleParams<T>,
     state: &VehicleState<T>,
-    theta: &Vector3<T>,
+    theta: Option<&Vector3<T>>,
     inputs: &Inputs<T>,
     force: Option<&Vector3<T>>,
 ) -> Tangent<T> {
@@ -154,35 +168,86 @@ fn tangent<T: RealField + Copy>(
         Some(f) => rhs_with_force(params, state, inputs, f),
         None => rhs(params, state, inputs),
     };
-    let theta_dot = if theta.iter().all(|x| x.is_zero()) {
-        d.body_rate
-    } else {
-        right_jacobian_inv(theta) * d.body_rate
+    let w = match theta {
+        Some(theta) => right_jacobian_inv_mul(theta, &d.body_rate),
+        None => d.body_rate,
     };
-    let mut out = Tangent::zeros();
-    out.fixed_rows_mut::<3>(0).copy_from(&theta_dot);
-    out.fixed_rows_mut::<3>(3).copy_from(&d.position_dot);
-    out.fixed_rows_mut::<3>(6).copy_from(&d.velocity_dot);
-    out.fixed_rows_mut::<3>(9)
-        .copy_from(&d.angular_acceleration);
-    out
+    let (p, v, a) = (d.position_dot, d.velocity_dot, d.angular_acceleration);
+    Tangent::from([w.x, w.y, w.z, p.x, p.y, p.z, v.x, v.y, v.z, a.x, a.y, a.z])
 }
 
-/// `dt Σⱼ wⱼ Kⱼ` over the first `stages` entries.
+/// The nonzero weights of one tableau row (or of `b`) scaled by the step, `(j, dt wⱼ)`:
+/// built once per stage, not per vehicle, so that [`combine`] touches only the rates that
+/// contribute (one per stage for classical RK4).
+#[derive(Debug, Clone, Copy)]
+struct Weights<T, const W: usize> {
+    len: usize,
+    index: [usize; W],
+    h: [T; W],
+}
+
+impl<T: RealField + Copy, const W: usize> Weights<T, W> {
+    /// The nonzero entries of `weights[..stages]`, times `dt`.
+    #[inline]
+    fn new(weights: &[f64; W], stages: usize, dt: T) -> Self {
+        let mut out = Self {
+            len: 0,
+            index: [0; W],
+            h: [T::zero(); W],
+        };
+        for (j, &w) in weights.iter().enumerate().take(stages) {
+            if w != 0.0 {
+                out.index[out.len] = j;
+                out.h[out.len] = dt * k::<T>(w);
+                out.len += 1;
+            }
+        }
+        out
+    }
+}
+
+/// `Σⱼ dt wⱼ Kⱼ` over the nonzero weights `w`.
 #[inline]
 fn combine<T: RealField + Copy, const W: usize>(
-    weights: &[f64; W],
+    w: &Weights<T, W>,
     ks: &[Tangent<T>; W],
-    stages: usize,
-    dt: T,
 ) -> Tangent<T> {
-    let mut z = Tangent::zeros();
-    for (w, kj) in weights.iter().zip(ks.iter()).take(stages) {
-        if *w != 0.0 {
-            z.axpy(dt * k::<T>(*w), kj, T::one());
-        }
+    let mut terms = w.index.iter().zip(w.h.iter()).take(w.len);
+    let Some((&j, &h)) = terms.next() else {
+        return Tangent::zeros();
+    };
+    let mut z = ks[j] * h;
+    for (&j, &h) in terms {
+        z += ks[j] * h;
     }
     z
+}
+
+/// Stage `s ≥ 1` of one vehicle: its stage state from the previous rates, keeping the
+/// stage's `Θ` in the not yet filled slot `ki[s]` (stage `s` reads only slots `< s`, and
+/// the slot is overwritten by the stage's rates), so that the rates need not combine
+/// again.
+#[inline]
+fn stage_state<T: RealField + Copy, const W: usize>(
+    w: &Weights<T, W>,
+    s: usize,
+    x0: &VehicleState<T>,
+    ki: &mut [Tangent<T>; W],
+) -> VehicleState<T> {
+    let z = combine(w, ki);
+    ki[s][0] = z[0];
+    ki[s][1] = z[1];
+    ki[s][2] = z[2];
+    apply(x0, &z)
+}
+
+/// `Θ` of stage `s` as kept by [`stage_state`]; `None` at stage 0 (`Θ = 0`).
+#[inline]
+fn stage_theta<T: RealField + Copy, const W: usize>(
+    s: usize,
+    ki: &[Tangent<T>; W],
+) -> Option<Vector3<T>> {
+    (s > 0).then(|| Vector3::new(ki[s][0], ki[s][1], ki[s][2]))
 }
 
 /// No external force: [`run_stages`] then uses the plain [`rhs`].
@@ -227,26 +292,34 @@ where
     #[cfg(not(feature = "parallel"))]
     let _ = parallel;
     for s in 0..tab.stages {
-        let (row, cs) = (&tab.a[s], tab.c[s]);
-        #[cfg(feature = "parallel")]
-        if parallel {
-            use rayon::prelude::*;
-            stage
-                .par_iter_mut()
-                .zip(start.par_iter())
-                .zip(ks.par_iter())
-                .with_min_len(PARALLEL_MIN_VEHICLES / 2)
-                .for_each(|((st, x0), ki)| *st = apply(x0, &combine(row, ki, s, dt)));
-        }
-        if !parallel {
-            for ((st, x0), ki) in stage.iter_mut().zip(start).zip(ks.iter()) {
-                *st = apply(x0, &combine(row, ki, s, dt));
+        let h = Weights::new(&tab.a[s], s, dt);
+        // Stage 0 of an explicit method is the start itself (row a₀ = 0): no stage states
+        // to build, the control sees `start` directly.
+        if s > 0 {
+            #[cfg(feature = "parallel")]
+            if parallel {
+                use rayon::prelude::*;
+                stage
+                    .par_iter_mut()
+                    .zip(start.par_iter())
+                    .zip(ks.par_iter_mut())
+                    .with_min_len(PARALLEL_MIN_VEHICLES / 2)
+                    .for_each(|((st, x0), ki)| *st = stage_state(&h, s, x0, ki));
+            }
+            if !parallel {
+                for ((st, x0), ki) in stage.iter_mut().zip(start).zip(ks.iter_mut()) {
+                    *st = stage_state(&h, s, x0, ki);
+                }
             }
         }
-        let ts = t + dt * k::<T>(cs);
-        control(ts, stage, inputs).map_err(StepError::Control)?;
-        for (i, u) in inputs.iter().enumerate() {
-            check_inputs(u).map_err(|what| DynamicsError::VehicleNonFinite { vehicle: i, what })?;
+        let states: &[VehicleState<T>] = if s == 0 { start } else { stage };
+        let ts = t + dt * k::<T>(tab.c[s]);
+        control(ts, states, inputs).map_err(StepError::Control)?;
+        if !inputs.iter().fold(true, |ok, u| ok & u.is_finite()) {
+            for (i, u) in inputs.iter().enumerate() {
+                check_inputs(u)
+                    .map_err(|what| DynamicsError::VehicleNonFinite { vehicle: i, what })?;
+            }
         }
         // The rates; only the plain `step` (no force closure) asks for `parallel`.
         #[cfg(feature = "parallel")]
@@ -254,24 +327,21 @@ where
             use rayon::prelude::*;
             ks.par_iter_mut()
                 .zip(params.par_iter())
-                .zip(stage.par_iter())
+                .zip(states.par_iter())
                 .zip(inputs.par_iter())
                 .with_min_len(PARALLEL_MIN_VEHICLES / 2)
                 .for_each(|(((ki, p), st), u)| {
-                    let theta: Vector3<T> = combine(row, ki, s, dt).fixed_rows::<3>(0).into_owned();
-                    ki[s] = tangent(p, st, &theta, u, None);
+                    ki[s] = tangent(p, st, stage_theta(s, ki).as_ref(), u, None);
                 });
             continue;
         }
         for (i, (((ki, p), st), u)) in ks
             .iter_mut()
             .zip(params)
-            .zip(stage.iter())
+            .zip(states)
             .zip(inputs.iter())
             .enumerate()
         {
-            // Θ of this stage again (cheaper than a scratch buffer per vehicle).
-            let theta: Vector3<T> = combine(row, ki, s, dt).fixed_rows::<3>(0).into_owned();
             let f = force(ts, i, st);
             if let Some(f) = &f
                 && !all_finite(f)
@@ -281,7 +351,7 @@ where
                     what: "external force",
                 }));
             }
-            ki[s] = tangent(p, st, &theta, u, f.as_ref());
+            ki[s] = tangent(p, st, stage_theta(s, ki).as_ref(), u, f.as_ref());
         }
     }
     Ok(())
@@ -339,7 +409,10 @@ where
         other => other,
     })?;
     let [ks] = ks;
-    Ok((apply(state, &combine(&tab.b, &ks, tab.stages, dt)), ks))
+    Ok((
+        apply(state, &combine(&Weights::new(&tab.b, tab.stages, dt), &ks)),
+        ks,
+    ))
 }
 
 /// One step of `method` from `(t, state)` to `t + dt`, with the inputs given by the

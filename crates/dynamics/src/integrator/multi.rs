@@ -9,8 +9,8 @@ use core::convert::Infallible;
 use nalgebra::{RealField, Rotation3, Vector3};
 
 use super::{
-    Method, Tangent, apply, check_dt, check_inputs, check_state, check_t, combine, no_force,
-    run_stages,
+    Method, Tangent, Weights, apply, check_dt, check_inputs, check_state, check_t, combine,
+    no_force, run_stages,
 };
 use crate::error::{DynamicsError, StepError};
 use crate::model::{Inputs, VehicleParams, VehicleState};
@@ -172,6 +172,7 @@ impl<T: RealField + Copy> MultiStepper<T> {
             parallel,
         )?;
         // Final combination into the stage buffer; commit only if every vehicle is finite.
+        let hb = Weights::new(&tab.b, tab.stages, dt);
         #[cfg(feature = "parallel")]
         if parallel && self.stage.len() >= super::PARALLEL_MIN_VEHICLES {
             use rayon::prelude::*;
@@ -181,7 +182,7 @@ impl<T: RealField + Copy> MultiStepper<T> {
                 .zip(self.ks.par_iter())
                 .with_min_len(super::PARALLEL_MIN_VEHICLES / 2)
                 .for_each(|((st, x0), ki)| {
-                    *st = apply(x0, &combine(&tab.b, ki, tab.stages, dt));
+                    *st = apply(x0, &combine(&hb, ki));
                 });
             for (vehicle, st) in self.stage.iter().enumerate() {
                 check_state(st).map_err(|_| DynamicsError::VehicleNonFinite {
@@ -199,7 +200,7 @@ impl<T: RealField + Copy> MultiStepper<T> {
             .zip(&self.ks)
             .enumerate()
         {
-            *st = apply(x0, &combine(&tab.b, ki, tab.stages, dt));
+            *st = apply(x0, &combine(&hb, ki));
             check_state(st).map_err(|_| DynamicsError::VehicleNonFinite {
                 vehicle,
                 what: super::STATE_AFTER_STEP,
