@@ -554,3 +554,71 @@ fn multi_step_with_force() {
         .unwrap_err();
     assert!(format!("{err}").contains("vehicle 0"), "{err}");
 }
+
+/// The rayon path of `MultiStepper::step` (n ≥ 128 vehicles) does each vehicle's
+/// arithmetic exactly as the sequential path: bit-identical states after 20 coupled RK4
+/// steps (each vehicle's law also reads vehicle 0's stage state), and a non-finite input
+/// is reported for the same vehicle with the states left unchanged.
+#[cfg(feature = "parallel")]
+#[test]
+fn parallel_multistepper_is_bit_identical() {
+    let n = 300;
+    let params: Vec<_> = (0..n)
+        .map(|i| if i % 2 == 0 { paper() } else { asymmetric() })
+        .collect();
+    let initial: Vec<_> = (0..n)
+        .map(|i| {
+            let mut s = tumbling();
+            s.position.x += i as f64;
+            s.angular_velocity.z += 0.01 * i as f64;
+            s
+        })
+        .collect();
+    let law = |t: f64, xs: &[VehicleState<f64>], us: &mut [Inputs<f64>]| {
+        let lead = xs[0].position.z;
+        for (x, u) in xs.iter().zip(us.iter_mut()) {
+            *u = thrusting_law(t, x)?;
+            u.thrust += 0.1 * (lead - x.position.z);
+        }
+        Ok::<_, Infallible>(())
+    };
+    let (mut seq, mut par) = (initial.clone(), initial.clone());
+    let mut a = MultiStepper::new(n);
+    let mut b = MultiStepper::new(n);
+    b.set_parallel(true);
+    for i in 0..20 {
+        let t = i as f64 * 0.01;
+        a.step(Method::Rk4, &params, &mut seq, t, 0.01, law)
+            .unwrap();
+        b.step(Method::Rk4, &params, &mut par, t, 0.01, law)
+            .unwrap();
+    }
+    assert_eq!(seq, par);
+    assert_ne!(seq, initial);
+    let before = par.clone();
+    let err = b
+        .step(
+            Method::Rk4,
+            &params,
+            &mut par,
+            0.2,
+            0.01,
+            |t, xs, us: &mut [Inputs<f64>]| {
+                law(t, xs, us)?;
+                us[201].torque.y = f64::NAN;
+                Ok::<_, Infallible>(())
+            },
+        )
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            vtol_dynamics::StepError::Dynamics(vtol_dynamics::DynamicsError::VehicleNonFinite {
+                vehicle: 201,
+                what: "inputs.torque"
+            })
+        ),
+        "{err:?}"
+    );
+    assert_eq!(par, before);
+}

@@ -79,26 +79,36 @@ fn k<T: RealField + Copy>(x: f64) -> T {
 }
 
 /// `Err` with the first non-finite field of `state`. The common all-finite case is one
-/// branch-free test ([`VehicleState::is_finite`]); the field is searched only on failure.
-#[inline]
+/// branch-free test ([`VehicleState::is_finite`]), inlined; the field is searched only on
+/// failure.
+#[inline(always)]
 pub(crate) fn check_state<T: RealField + Copy>(
     state: &VehicleState<T>,
 ) -> Result<(), &'static str> {
     if state.is_finite() {
         Ok(())
-    } else if !all_finite(&state.position) {
-        Err("state.position")
-    } else if !all_finite(&state.velocity) {
-        Err("state.velocity")
-    } else if !all_finite(state.attitude.matrix()) {
-        Err("state.attitude")
     } else {
-        Err("state.angular_velocity")
+        Err(non_finite_state_field(state))
+    }
+}
+
+/// The first non-finite field of a state known to have one.
+#[cold]
+#[inline(never)]
+fn non_finite_state_field<T: RealField + Copy>(state: &VehicleState<T>) -> &'static str {
+    if !all_finite(&state.position) {
+        "state.position"
+    } else if !all_finite(&state.velocity) {
+        "state.velocity"
+    } else if !all_finite(state.attitude.matrix()) {
+        "state.attitude"
+    } else {
+        "state.angular_velocity"
     }
 }
 
 /// `Err` with the first non-finite field of `inputs` (fast path as [`check_state`]).
-#[inline]
+#[inline(always)]
 pub(crate) fn check_inputs<T: RealField + Copy>(inputs: &Inputs<T>) -> Result<(), &'static str> {
     if inputs.is_finite() {
         Ok(())
@@ -131,7 +141,7 @@ pub(crate) fn check_t<T: RealField + Copy>(t: T) -> Result<(), DynamicsError> {
 /// `(R₀ exp(Θ), p₀ + Δp, v₀ + Δv, ω₀ + Δω)`. Stage increments are small (`‖Θ‖ ~ h‖ω‖`),
 /// where `exp` takes its trig-free series branch; `exp(0) = I` exactly, so a zero `Θ`
 /// returns `R₀` bit for bit.
-#[inline]
+#[inline(always)]
 fn apply<T: RealField + Copy>(start: &VehicleState<T>, z: &Tangent<T>) -> VehicleState<T> {
     let theta = Vector3::new(z[0], z[1], z[2]);
     VehicleState {
@@ -144,7 +154,7 @@ fn apply<T: RealField + Copy>(start: &VehicleState<T>, z: &Tangent<T>) -> Vehicl
 
 /// `a b` as three matrix–vector products `a (b eⱼ)`, column by column (what the generic
 /// product computes, in the shape the compiler vectorises best for 3×3).
-#[inline]
+#[inline(always)]
 fn compose<T: RealField + Copy>(a: &Rotation3<T>, b: &Rotation3<T>) -> Rotation3<T> {
     let (a, b) = (a.matrix(), b.matrix());
     let (a0, a1, a2) = (a.column(0), a.column(1), a.column(2));
@@ -156,7 +166,7 @@ fn compose<T: RealField + Copy>(a: &Rotation3<T>, b: &Rotation3<T>) -> Rotation3
 /// `[J_r⁻¹(Θ) ω, ṗ, v̇, ω̇]`, with `J_r⁻¹(Θ) ω` applied as a vector
 /// ([`right_jacobian_inv_mul`], exact). `theta = None` means `Θ = 0` (the first stage of an
 /// explicit method), where `J_r⁻¹ = I`.
-#[inline]
+#[inline(always)]
 fn tangent<T: RealField + Copy>(
     params: &VehicleParams<T>,
     state: &VehicleState<T>,
@@ -207,7 +217,7 @@ impl<T: RealField + Copy, const W: usize> Weights<T, W> {
 }
 
 /// `Σⱼ dt wⱼ Kⱼ` over the nonzero weights `w`.
-#[inline]
+#[inline(always)]
 fn combine<T: RealField + Copy, const W: usize>(
     w: &Weights<T, W>,
     ks: &[Tangent<T>; W],
@@ -227,7 +237,7 @@ fn combine<T: RealField + Copy, const W: usize>(
 /// stage's `Θ` in the not yet filled slot `ki[s]` (stage `s` reads only slots `< s`, and
 /// the slot is overwritten by the stage's rates), so that the rates need not combine
 /// again.
-#[inline]
+#[inline(always)]
 fn stage_state<T: RealField + Copy, const W: usize>(
     w: &Weights<T, W>,
     s: usize,
@@ -242,7 +252,7 @@ fn stage_state<T: RealField + Copy, const W: usize>(
 }
 
 /// `Θ` of stage `s` as kept by [`stage_state`]; `None` at stage 0 (`Θ = 0`).
-#[inline]
+#[inline(always)]
 fn stage_theta<T: RealField + Copy, const W: usize>(
     s: usize,
     ki: &[Tangent<T>; W],
