@@ -52,8 +52,12 @@ fn exp_coefficients<T: RealField + Copy>(theta2: T) -> (T, T) {
 /// `exp(ω̂)` by Rodrigues' formula `I + (sin θ/θ) ω̂ + ((1 − cos θ)/θ²) ω̂²`, θ = ‖ω‖
 /// (eq. (10) with `ω = θ n`).
 ///
-/// The coefficients come from [`exp_coefficients`] (a Taylor series below 0.12 rad, one
-/// `sin_cos(θ/2)` above). `ω̂² = ω ωᵀ − θ² I` is expanded entry by entry.
+/// Below θ = 0.12 rad both coefficients are their Taylor series through θ⁸ (first omitted
+/// terms < 1.6e-17, under half an ulp: as accurate as the closed forms, without trig;
+/// this is the branch the stage increments of the Lie-group integrators take). Above, both
+/// come from one `sin_cos(θ/2)`: `sin θ/θ = sin(θ/2) cos(θ/2)/(θ/2)` and
+/// `(1 − cos θ)/θ² = ½ (sin(θ/2)/(θ/2))²`, neither of which cancels. `ω̂² = ω ωᵀ − θ² I` is
+/// expanded entry by entry.
 ///
 /// Defined for every finite `ω` (angles beyond π wrap); a non-finite `ω` gives a
 /// non-finite matrix, which callers should reject with [`crate::all_finite`].

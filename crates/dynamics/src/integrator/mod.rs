@@ -1,11 +1,20 @@
 //! Lie-group integrators for eq. (1) on SO(3) × ℝ⁹.
 //!
-//! Runge–Kutta–Munthe-Kaas (RKMK): each step works in exponential coordinates centred at
-//! the start attitude, `R = R₀ exp(Θ)`, where the attitude equation `Ṙ = R ω̂` becomes
-//! `Θ̇ = J_r⁻¹(Θ) ω` (`vtol_so3::right_jacobian_inv`), an ODE on ℝ³. Together with
-//! `(p, v, ω)` this is an ODE on ℝ¹² that any explicit Runge–Kutta tableau integrates with
-//! its classical order; the attitude is recovered as `R₀ exp(Θ)`, so `R` is a rotation to
-//! machine precision at every stage without re-projection.
+//! Runge–Kutta–Munthe-Kaas (RKMK; Munthe-Kaas, BIT 38 (1998); Hairer, Lubich & Wanner,
+//! *Geometric Numerical Integration*, IV.8): each step works in exponential coordinates
+//! centred at the start attitude, body-frame convention `R = R₀ exp(Θ)`, where the attitude
+//! equation `Ṙ = R ω̂` becomes `Θ̇ = J_r⁻¹(Θ) ω` (`dexp⁻¹` in this convention,
+//! [`vtol_so3::right_jacobian_inv_mul`]: exact, not the truncated Bernoulli series, and
+//! trig-free for the small `Θ` of a step). Together with `(p, v, ω)` this is an ODE on ℝ¹²
+//! that any explicit Runge–Kutta tableau integrates with its classical order; the attitude
+//! is recovered as `R₀ exp(Θ)` ([`vtol_so3::exp`], whose series branch covers
+//! `‖Θ‖ < 0.12`), so `R` is a rotation to machine precision at every stage without
+//! re-projection.
+//!
+//! Cost per vehicle and stage: one combination of the previous rates (only the tableau's
+//! nonzero weights), one `exp` and one 3×3 product for the stage state, one evaluation of
+//! eq. (1) and `J_r⁻¹(Θ) ω` by two cross products. Stage 0 of an explicit method is the
+//! start state itself and is not copied.
 //!
 //! Steps must keep `‖dt ω‖` well below π (the coordinates are singular at 2π); a step
 //! whose result is not finite is reported as an error.
