@@ -284,7 +284,8 @@ pub(crate) fn no_force<T: RealField + Copy>(
 pub(crate) const PARALLEL_MIN_VEHICLES: usize = 128;
 
 /// Runs the stages of `tab` for `n` coupled vehicles. `ks[i]` receives vehicle `i`'s
-/// stage rates; `stage` and `inputs` are scratch of length `n`. `force(t, i, state)` is
+/// stage rates (slot `s` briefly holds stage `s`'s `Θ`, see [`stage_state`]); `stage` and
+/// `inputs` are scratch of length `n` (stage 0 uses `start` directly). `force(t, i, state)` is
 /// an optional external force on vehicle `i` (`None`: the plain [`rhs`]). The caller has
 /// checked `dt`, `t`, the start states and all slice lengths.
 #[allow(clippy::too_many_arguments)]
