@@ -80,7 +80,10 @@ fn main() {
     for _ in 0..=steps {
         let t = paper.time();
         // Trajectory level: follower 3 (two parents) in the two runs.
-        let (a, b) = (paper.output(3).unwrap(), exact.output(3).unwrap());
+        let (a, b) = (
+            paper.output(3).unwrap().expect("diagnostics"),
+            exact.output(3).unwrap().expect("diagnostics"),
+        );
         let d = distance(
             &a.diagnostics.intermediate_attitude,
             &b.diagnostics.intermediate_attitude,
@@ -108,7 +111,7 @@ fn main() {
                     torque: li.torque,
                 }
             } else {
-                let o = paper.output(j).unwrap();
+                let o = paper.law_output(j).unwrap();
                 Message {
                     state: s,
                     offset: paper.offsets()[j],

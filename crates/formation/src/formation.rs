@@ -14,9 +14,7 @@
 //! [`hover_leader`].
 
 use nalgebra::{RealField, Rotation3, Vector3};
-use vtol_control::{
-    ControlError, ControlOutput, Controller, Diagnostics, Gains, TrackingReference,
-};
+use vtol_control::{ControlError, ControlOutput, Controller, Gains, TrackingReference};
 use vtol_dynamics::{
     ConstantSchedule, DynamicsError, InputSchedule, Inputs, LeaderInputs, Method, MultiStepper,
     QuadMixer, StepError, VehicleParams, VehicleState,
@@ -29,10 +27,37 @@ use crate::faults::{
 use crate::graph::Graph;
 use crate::message::Message;
 use crate::virtual_leader::{
-    KinematicsMode, ParentTerms, VirtualLeader, VirtualLeaderError, virtual_leader,
+    KinematicsMode, ParentTerms, Published, VirtualLeader, VirtualLeaderError, virtual_leader,
     virtual_leader_from,
 };
 use crate::weights::{LambdaConfig, WeightError, gamma_row, gamma_weights, lambda_weights};
+
+/// The law's part of a control output (shim until vtol-control has `LawOutput`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawOutput<T: RealField + Copy> {
+    /// `f`, `τ`.
+    pub inputs: Inputs<T>,
+    /// `ḟ`.
+    pub thrust_dot: T,
+    /// `f̈`.
+    pub thrust_ddot: T,
+    /// Remark 4 fallback.
+    pub heading_fallback: bool,
+}
+
+#[inline]
+fn control_law<T: RealField + Copy>(
+    c: &Controller<T>,
+    s: &VehicleState<T>,
+    r: &TrackingReference<T>,
+) -> Result<LawOutput<T>, ControlError> {
+    c.evaluate(s, r).map(|o| LawOutput {
+        inputs: o.inputs,
+        thrust_dot: o.thrust_dot,
+        thrust_ddot: o.thrust_ddot,
+        heading_fallback: o.diagnostics.heading_fallback,
+    })
+}
 
 /// When the followers' control law is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -271,48 +296,47 @@ struct Shared<T: RealField + Copy> {
     delay: usize,
 }
 
-/// One node's evaluation state. Agents are stored by hierarchy level (level 0 the leader,
-/// then level 1, …; ascending node index within a level), so that one level is a
-/// contiguous slice whose parents all sit in the slice before it.
+/// The graph's edges in compressed rows by agent slot: agent `a`'s edges are
+/// `a.e0..a.e0 + a.np`, aligned with `graph.parents(a.node)`. One allocation per array for
+/// the whole fleet, read-only during an evaluation (only a parent loss rewrites `λ`, `γ`).
+struct Edges<T: RealField + Copy> {
+    /// The parent's slot.
+    parent: Vec<usize>,
+    /// `λ_ij` (28) and `γ_ij` (30); 0 once dropped.
+    lambda: Vec<T>,
+    gamma: Vec<T>,
+}
+
+/// One node's evaluation state: what every evaluation reads or writes. Agents are stored
+/// by hierarchy level (level 0 the leader, then level 1, …; ascending node index within a
+/// level), so that one level is a contiguous slice whose parents all sit in the slice
+/// before it.
 #[derive(Clone)]
 struct Agent<T: RealField + Copy> {
     /// The graph node.
     node: usize,
+    /// The first of this agent's edges in [`Edges`], and their number.
+    e0: usize,
+    np: usize,
     /// `d_i0` (zero for the leader).
     offset: Vector3<T>,
-    /// The parents' slots, aligned with `graph.parents(node)`.
-    parent_slots: Vec<usize>,
-    /// Per-edge inbox, aligned with `graph.parents(node)`.
-    inbox: Vec<Message<T>>,
-    /// `λ_ij` (28) and `γ_ij` (30), aligned with `graph.parents(node)`; 0 once dropped.
-    lambda: Vec<T>,
-    gamma: Vec<T>,
-    /// The configured `λ` (1 for the first parent), to re-apply (28) after a loss.
-    lambda_cfg: Vec<T>,
-    /// Dropped edges (parent loss); empty if the agent has no scheduled loss.
-    dropped: Vec<bool>,
-    /// After a loss: the remaining edges and their messages, `λ`, `γ` (capacity reserved
-    /// at construction so a loss does not allocate).
-    degraded: bool,
-    act_edge: Vec<usize>,
-    act_inbox: Vec<Message<T>>,
-    act_lambda: Vec<T>,
-    act_gamma: Vec<T>,
-    /// True once the agent is an orphan (it then flies `cold.held`).
-    orphan: bool,
-    /// What the node published at the current evaluation.
-    sent: Message<T>,
-    /// `ParentTerms` of `sent`, for the children (only kept up to date when `publishes`).
-    terms: ParentTerms<T>,
     /// True when the node has children.
     publishes: bool,
-    /// The last `k + 1` periods' messages (ring buffer; empty without delay).
-    history: Vec<Message<T>>,
+    /// True after a parent loss (the remaining edges are in `cold.act_*`).
+    degraded: bool,
+    /// True once the agent is an orphan (it then flies `cold.held`).
+    orphan: bool,
+    /// Whether `sent` is finite (kept up to date when `publishes`): checked once here
+    /// instead of once per child.
+    sent_finite: bool,
+    /// What the node published at the current evaluation.
+    sent: Message<T>,
+    /// `ParentTerms` of `sent`, for the children (kept up to date when `publishes`).
+    terms: ParentTerms<T>,
     /// What the plant gets.
     inputs: Inputs<T>,
-    status: FollowerStatus,
-    /// The large records touched at most once per control period, kept out of line so
-    /// that a level of agents (what every evaluation walks) stays dense in cache.
+    /// Records touched at most once per control period and the fault machinery, kept
+    /// out of line so that a level of agents (what every evaluation walks) stays dense.
     cold: Box<Cold<T>>,
 }
 
@@ -321,10 +345,41 @@ struct Agent<T: RealField + Copy> {
 struct Cold<T: RealField + Copy> {
     /// The hover reference of an orphan.
     held: Option<TrackingReference<T>>,
-    /// Recorded at each period's first evaluation.
-    output: ControlOutput<T>,
-    vl: VirtualLeader<T>,
+    /// What each period's first evaluation recorded, double-buffered: the evaluation
+    /// writes `rec[Agents::cur ^ 1]`, which becomes current only once every agent has
+    /// succeeded (a failed evaluation leaves the accessors on the last good one).
+    rec: [Record<T>; 2],
     noise: NoiseSample<T>,
+    status: FollowerStatus,
+    /// Per-edge inbox, aligned with the agent's edges (filled by a link, with a delay or
+    /// after a parent loss; the ideal link reads the parents in place).
+    inbox: Vec<Message<T>>,
+    /// The configured `λ` (1 for the first parent), to re-apply (28) after a loss.
+    lambda_cfg: Vec<T>,
+    /// Dropped edges (parent loss); empty if the agent has no scheduled loss.
+    dropped: Vec<bool>,
+    /// After a loss: the remaining edges and their messages, `λ`, `γ` (capacity reserved
+    /// at construction so a loss does not allocate).
+    act_edge: Vec<usize>,
+    act_inbox: Vec<Message<T>>,
+    act_lambda: Vec<T>,
+    act_gamma: Vec<T>,
+    /// The last `k + 1` periods' messages (ring buffer; empty without delay).
+    history: Vec<Message<T>>,
+}
+
+/// One follower's recorded evaluation. The full [`ControlOutput`] with its diagnostics
+/// is recomputed from it on demand ([`Formation::outputs`]).
+#[derive(Clone, Copy)]
+struct Record<T: RealField + Copy> {
+    /// The state the law saw (with sensor noise, if any).
+    measured: VehicleState<T>,
+    /// The law's output.
+    law: LawOutput<T>,
+    /// The virtual leader (an orphan keeps its last one).
+    vl: VirtualLeader<T>,
+    /// Whether the reference was the orphan's hold (`Cold::held`) rather than `vl`'s.
+    held: bool,
 }
 
 impl<T: RealField + Copy> Agent<T> {
@@ -336,35 +391,66 @@ impl<T: RealField + Copy> Agent<T> {
             return &self.sent;
         }
         let slot = (epoch.saturating_sub(delay as u64) % (delay as u64 + 1)) as usize;
-        self.history.get(slot).unwrap_or(&self.sent)
+        self.cold.history.get(slot).unwrap_or(&self.sent)
     }
 
     fn push_history(&mut self, epoch: u64, delay: usize) {
         if delay > 0 {
             let slot = (epoch % (delay as u64 + 1)) as usize;
-            if let Some(h) = self.history.get_mut(slot) {
+            if let Some(h) = self.cold.history.get_mut(slot) {
                 *h = self.sent;
             }
         }
     }
 
+    /// Publishes `sent`: its terms and finiteness, when the node has children.
+    #[inline]
+    fn publish_terms(&mut self, params: &VehicleParams<T>) {
+        if self.publishes {
+            self.sent_finite = self.sent.is_finite();
+            self.terms = ParentTerms::new(params, &self.sent);
+        }
+    }
+
+    /// The committed record `cur` (see [`Cold::rec`]).
+    #[inline]
+    fn record(&self, cur: usize) -> &Record<T> {
+        let [a, b] = &self.cold.rec;
+        if cur == 0 { a } else { b }
+    }
+
     /// Algorithm 1, steps 2–7, for this follower (all parents already evaluated).
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     fn evaluate(
         &mut self,
         sh: &Shared<T>,
+        edges: &Edges<T>,
         lower: &[Agent<T>],
         states: &[VehicleState<T>],
         record: bool,
         epoch: u64,
         inbox_filled: bool,
+        w: usize,
     ) -> Result<(), FormationError> {
         let i = self.node;
+        let range = self.e0..self.e0 + self.np;
+        let (Some(parent_slots), Some(lambda), Some(gamma)) = (
+            edges.parent.get(range.clone()),
+            edges.lambda.get(range.clone()),
+            edges.gamma.get(range),
+        ) else {
+            return Err(FormationError::InvalidConfig {
+                field: "graph",
+                reason: "edge table out of range (value: the follower)",
+                value: i as f64,
+            });
+        };
         // With the ideal link the parents' messages are read in place (`direct`); the inbox
-        // is only filled where it is read: after a parent loss.
+        // is only filled where it is read: after a parent loss or with a delay.
         let direct = !inbox_filled && !self.degraded && sh.delay == 0;
         if !inbox_filled && !direct {
-            for (dst, &ps) in self.inbox.iter_mut().zip(&self.parent_slots) {
+            for (dst, &ps) in self.cold.inbox.iter_mut().zip(parent_slots) {
                 if let Some(src) = lower.get(ps) {
                     *dst = *src.published(epoch, sh.delay);
                 }
@@ -377,159 +463,239 @@ impl<T: RealField + Copy> Agent<T> {
                 value: i as f64,
             });
         };
+        let noisy;
         let measured = match &sh.noise {
             Some(noise) => {
                 if record {
                     self.cold.noise = NoiseSample::draw(noise, sh.seed, i, epoch);
                 }
-                self.cold.noise.measure(truth)
+                noisy = self.cold.noise.measure(truth);
+                &noisy
             }
-            None => *truth,
+            None => truth,
         };
         let vl_err = |source| FormationError::VirtualLeader {
             follower: i,
             source,
         };
         let held = if self.orphan { self.cold.held } else { None };
-        let (reference, vl) = if let Some(held) = held {
-            (held, None)
-        } else if self.degraded {
-            for (dst, &e) in self.act_inbox.iter_mut().zip(&self.act_edge) {
-                if let Some(src) = self.inbox.get(e) {
-                    *dst = *src;
-                }
-            }
-            let vl = virtual_leader(
-                &sh.params,
-                &self.act_inbox,
-                &self.act_lambda,
-                &self.act_gamma,
-                sh.kinematics,
-            )
-            .map_err(vl_err)?;
-            (vl.reference(&self.offset), Some(vl))
+        let vl = if held.is_some() {
+            Ok(None)
         } else if direct {
-            // Without delay a parent publishes `sent`, with its `terms` computed once.
-            // A missing slot cannot happen (slots are built from the graph); it would read
-            // the stale inbox entry, as the copying path did.
-            let parents = self
-                .parent_slots
-                .iter()
-                .zip(&self.inbox)
-                .map(|(&ps, stale)| {
-                    lower
-                        .get(ps)
-                        .map_or((stale, None), |a| (&a.sent, Some(&a.terms)))
-                });
-            let vl = virtual_leader_from(
-                &sh.params,
-                parents,
-                &self.lambda,
-                &self.gamma,
-                sh.kinematics,
-            )
-            .map_err(vl_err)?;
-            (vl.reference(&self.offset), Some(vl))
+            // Without delay a parent publishes `sent`, with its `terms` and finiteness
+            // computed once. A missing slot cannot happen (slots are built from the
+            // graph); it is reported as a length mismatch.
+            let parents = parent_slots.iter().filter_map(|&ps| {
+                lower.get(ps).map(|a| Published {
+                    message: &a.sent,
+                    terms: &a.terms,
+                    finite: a.sent_finite,
+                })
+            });
+            match parent_slots {
+                // The common case without the iterator (Lemma 5, see `virtual_leader_from`).
+                [ps] => match lower.get(*ps) {
+                    Some(a) => virtual_leader_from(
+                        &sh.params,
+                        core::iter::once(Published {
+                            message: &a.sent,
+                            terms: &a.terms,
+                            finite: a.sent_finite,
+                        }),
+                        lambda,
+                        gamma,
+                        sh.kinematics,
+                    ),
+                    None => Err(VirtualLeaderError::LengthMismatch {
+                        parents: 0,
+                        lambda: lambda.len(),
+                        gamma: gamma.len(),
+                    }),
+                },
+                _ => virtual_leader_from(
+                    &sh.params,
+                    ExactLen(parents, parent_slots.len()),
+                    lambda,
+                    gamma,
+                    sh.kinematics,
+                ),
+            }
+            .map(Some)
         } else {
-            let vl = virtual_leader(
-                &sh.params,
-                &self.inbox,
-                &self.lambda,
-                &self.gamma,
-                sh.kinematics,
-            )
-            .map_err(vl_err)?;
-            (vl.reference(&self.offset), Some(vl))
+            let cold = &mut *self.cold;
+            if self.degraded {
+                for (dst, &e) in cold.act_inbox.iter_mut().zip(&cold.act_edge) {
+                    if let Some(src) = cold.inbox.get(e) {
+                        *dst = *src;
+                    }
+                }
+                virtual_leader(
+                    &sh.params,
+                    &cold.act_inbox,
+                    &cold.act_lambda,
+                    &cold.act_gamma,
+                    sh.kinematics,
+                )
+            } else {
+                virtual_leader(&sh.params, &cold.inbox, lambda, gamma, sh.kinematics)
+            }
+            .map(Some)
         };
-        let out = match sh.controller.evaluate(&measured, &reference) {
-            Ok(out) => out,
+        let reference = match (vl.map_err(vl_err)?, held) {
+            (Some(vl), _) => {
+                if record && let Some(r) = self.cold.rec.get_mut(w) {
+                    r.vl = vl;
+                }
+                vl.reference(&self.offset)
+            }
+            (None, Some(held)) => {
+                if record {
+                    // An orphan keeps its last virtual leader.
+                    let last = self.cold.rec.get(w ^ 1).map(|r| r.vl);
+                    if let (Some(r), Some(vl)) = (self.cold.rec.get_mut(w), last) {
+                        r.vl = vl;
+                    }
+                }
+                held
+            }
+            (None, None) => {
+                return Err(FormationError::InvalidConfig {
+                    field: "faults",
+                    reason: "orphan without a hold reference (value: the follower)",
+                    value: i as f64,
+                });
+            }
+        };
+        let law = match control_law(&sh.controller, measured, &reference) {
+            Ok(law) => law,
             Err(e) => return Err(FormationError::control(i, e)),
         };
         self.sent = Message {
-            state: measured,
+            state: *measured,
             offset: self.offset,
-            thrust: out.inputs.thrust,
-            thrust_dot: out.thrust_dot,
-            thrust_ddot: out.thrust_ddot,
-            torque: out.inputs.torque,
+            thrust: law.inputs.thrust,
+            thrust_dot: law.thrust_dot,
+            thrust_ddot: law.thrust_ddot,
+            torque: law.inputs.torque,
         };
-        if self.publishes {
-            self.terms = ParentTerms::new(&sh.params, &self.sent);
-        }
+        self.publish_terms(&sh.params);
         self.inputs = match &sh.mixer {
             Some(mixer) => {
                 let cmd =
                     mixer
-                        .allocate(&out.inputs)
+                        .allocate(&law.inputs)
                         .map_err(|source| FormationError::Dynamics {
                             vehicle: Some(i),
                             source,
                         })?;
                 if record {
-                    self.status.saturated = cmd.saturated;
-                    self.status.saturated_periods += u64::from(cmd.saturated);
+                    self.cold.status.saturated = cmd.saturated;
+                    self.cold.status.saturated_periods += u64::from(cmd.saturated);
                 }
                 cmd.applied
             }
-            None => out.inputs,
+            None => law.inputs,
         };
         if record {
-            self.cold.output = out;
-            if let Some(vl) = vl {
-                self.cold.vl = vl;
+            if let Some(r) = self.cold.rec.get_mut(w) {
+                r.measured = *measured;
+                r.law = law;
+                r.held = held.is_some();
             }
             self.push_history(epoch, sh.delay);
         }
         Ok(())
     }
 
+    /// The full control output of the last recorded evaluation, with the diagnostics:
+    /// the controller on the recorded measured state and reference (the hold of an
+    /// orphan, else the recorded virtual leader's), bit for bit the law that ran.
+    fn recorded_output(
+        &self,
+        sh: &Shared<T>,
+        cur: usize,
+    ) -> Result<ControlOutput<T>, FormationError> {
+        let rec = self.record(cur);
+        let reference = match (rec.held, self.cold.held) {
+            (true, Some(held)) => held,
+            _ => rec.vl.reference(&self.offset),
+        };
+        sh.controller
+            .evaluate(&rec.measured, &reference)
+            .map_err(|e| FormationError::control(self.node, e))
+    }
+
     /// Drops edge `e` (a parent loss) and re-applies (28), (30) over the remaining
-    /// parents. Returns the number of parents left. Does not allocate (capacities were
-    /// reserved at construction).
-    fn drop_edge(&mut self, e: usize) -> usize {
-        if let Some(d) = self.dropped.get_mut(e) {
+    /// parents, writing this agent's rows `lambda`, `gamma` of [`Edges`]. Returns the
+    /// number of parents left. Does not allocate (capacities were reserved at
+    /// construction).
+    fn drop_edge(&mut self, e: usize, lambda: &mut [T], gamma: &mut [T]) -> usize {
+        let cold = &mut *self.cold;
+        if let Some(d) = cold.dropped.get_mut(e) {
             *d = true;
         }
         self.degraded = true;
-        self.act_edge.clear();
-        self.act_lambda.clear();
-        for (k, (&dropped, &l)) in self.dropped.iter().zip(&self.lambda_cfg).enumerate() {
+        cold.act_edge.clear();
+        cold.act_lambda.clear();
+        for (k, (&dropped, &l)) in cold.dropped.iter().zip(&cold.lambda_cfg).enumerate() {
             if !dropped {
                 // Eq. (28): the smallest remaining index walks to its parent (λ = 1).
-                let l = if self.act_edge.is_empty() {
+                let l = if cold.act_edge.is_empty() {
                     T::one()
                 } else {
                     l
                 };
-                self.act_edge.push(k);
-                self.act_lambda.push(l);
+                cold.act_edge.push(k);
+                cold.act_lambda.push(l);
             }
         }
-        let n = self.act_edge.len();
-        self.act_gamma.clear();
-        self.act_gamma.resize(n, T::zero());
-        gamma_row(&self.act_lambda, &mut self.act_gamma);
-        self.act_inbox.clear();
-        if let Some(&m) = self.inbox.first() {
-            self.act_inbox.resize(n, m);
+        let n = cold.act_edge.len();
+        cold.act_gamma.clear();
+        cold.act_gamma.resize(n, T::zero());
+        gamma_row(&cold.act_lambda, &mut cold.act_gamma);
+        cold.act_inbox.clear();
+        if let Some(&m) = cold.inbox.first() {
+            cold.act_inbox.resize(n, m);
         }
-        self.lambda.fill(T::zero());
-        self.gamma.fill(T::zero());
-        for ((&e, &l), &g) in self
+        lambda.fill(T::zero());
+        gamma.fill(T::zero());
+        for ((&e, &l), &g) in cold
             .act_edge
             .iter()
-            .zip(&self.act_lambda)
-            .zip(&self.act_gamma)
+            .zip(&cold.act_lambda)
+            .zip(&cold.act_gamma)
         {
-            if let (Some(lo), Some(go)) = (self.lambda.get_mut(e), self.gamma.get_mut(e)) {
+            if let (Some(lo), Some(go)) = (lambda.get_mut(e), gamma.get_mut(e)) {
                 *lo = l;
                 *go = g;
             }
         }
-        self.status.active_parents = n;
+        cold.status.active_parents = n;
         n
     }
 }
+
+/// An iterator with a known length (the parents of a follower read in place).
+#[derive(Clone)]
+struct ExactLen<I>(I, usize);
+
+impl<I: Iterator> Iterator for ExactLen<I> {
+    type Item = I::Item;
+    #[inline]
+    fn next(&mut self) -> Option<I::Item> {
+        let x = self.0.next();
+        if x.is_some() {
+            self.1 = self.1.saturating_sub(1);
+        }
+        x
+    }
+    #[inline]
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (self.1, Some(self.1))
+    }
+}
+
+impl<I: Iterator> ExactSizeIterator for ExactLen<I> {}
 
 /// Everything one evaluation of all agents reads and writes (kept apart from the states
 /// and the stepper so the integrator can borrow them separately).
@@ -540,17 +706,18 @@ struct Agents<T: RealField + Copy> {
     link: Option<Box<dyn Link<T> + Send>>,
     /// Level-ordered agents; `agents[0]` is the leader.
     agents: Vec<Agent<T>>,
+    /// The edges, by agent slot.
+    edges: Edges<T>,
     /// `agents[level_start[ℓ]..level_start[ℓ + 1]]` is hierarchy level `ℓ`.
     level_start: Vec<usize>,
     /// The slot of every node.
     slot_of: Vec<usize>,
     /// `offsets[i] = d_i0`, `offsets[0] = 0`.
     offsets: Vec<Vector3<T>>,
-    /// Recorded at the start of each period (and at construction), per follower `i − 1`.
-    outputs: Vec<ControlOutput<T>>,
-    virtual_leaders: Vec<VirtualLeader<T>>,
     leader_inputs: LeaderInputs<T>,
-    /// Whether `outputs` and `virtual_leaders` hold a real evaluation yet.
+    /// The current half of every agent's double-buffered record (see [`Cold::rec`]).
+    cur: usize,
+    /// Whether the agents' recorded virtual leaders hold a real evaluation yet.
     recorded: bool,
     /// Scheduled edge losses `(time, slot, edge)`, sorted; `losses[next_loss..]` pending.
     losses: Vec<(T, usize, usize)>,
@@ -565,7 +732,7 @@ impl<T: RealField + Copy> Agents<T> {
     /// Algorithm 1 for all agents at time `t` with `states` (node order); writes every
     /// vehicle's inputs into `inputs`. `record` marks the first evaluation of control
     /// period `epoch`: losses are applied, noise is drawn, messages enter the delay
-    /// buffers and the outputs are kept for the accessors.
+    /// buffers and the law's outputs are kept for the accessors.
     fn evaluate(
         &mut self,
         t: T,
@@ -590,10 +757,8 @@ impl<T: RealField + Copy> Agents<T> {
                 thrust_ddot: li.thrust_ddot,
                 torque: li.torque,
             };
+            a0.publish_terms(&self.shared.params);
             *u0 = li.inputs();
-            if a0.publishes {
-                a0.terms = ParentTerms::new(&self.shared.params, &a0.sent);
-            }
             if record {
                 a0.push_history(epoch, delay);
             }
@@ -612,10 +777,15 @@ impl<T: RealField + Copy> Agents<T> {
             let filled = match &mut self.link {
                 Some(link) => {
                     for ag in level.iter_mut() {
-                        for (k, (&ps, dst)) in
-                            ag.parent_slots.iter().zip(ag.inbox.iter_mut()).enumerate()
+                        let slots = self
+                            .edges
+                            .parent
+                            .get(ag.e0..ag.e0 + ag.np)
+                            .unwrap_or(&[]);
+                        let cold = &mut *ag.cold;
+                        for (k, (&ps, dst)) in slots.iter().zip(cold.inbox.iter_mut()).enumerate()
                         {
-                            if ag.dropped.get(k) == Some(&true) {
+                            if cold.dropped.get(k) == Some(&true) {
                                 continue;
                             }
                             if let Some(src) = lower.get(ps) {
@@ -635,31 +805,23 @@ impl<T: RealField + Copy> Agents<T> {
             };
             run_level(
                 &self.shared,
+                &self.edges,
                 level,
                 lower,
                 states,
-                record,
-                epoch,
+                (record, epoch, self.cur ^ 1),
                 filled,
                 self.parallel,
             )?;
         }
         for ag in self.agents.iter().skip(1) {
-            let i = ag.node;
-            if let Some(u) = inputs.get_mut(i) {
+            if let Some(u) = inputs.get_mut(ag.node) {
                 *u = ag.inputs;
-            }
-            if record
-                && let (Some(o), Some(v)) = (
-                    self.outputs.get_mut(i - 1),
-                    self.virtual_leaders.get_mut(i - 1),
-                )
-            {
-                *o = ag.cold.output;
-                *v = ag.cold.vl;
             }
         }
         if record {
+            // Every follower succeeded: the records just written become current.
+            self.cur ^= 1;
             self.recorded = true;
         }
         Ok(())
@@ -680,12 +842,20 @@ impl<T: RealField + Copy> Agents<T> {
             let Some(ag) = self.agents.get_mut(slot) else {
                 continue;
             };
-            if ag.dropped.get(e) != Some(&false) {
+            if ag.cold.dropped.get(e) != Some(&false) {
                 continue;
             }
-            let parent_slot = ag.parent_slots.get(e).copied().unwrap_or(0);
-            let left = ag.drop_edge(e);
+            let range = ag.e0..ag.e0 + ag.np;
+            let parent_slot = self.edges.parent.get(range.start + e).copied().unwrap_or(0);
+            let (Some(lambda), Some(gamma)) = (
+                self.edges.lambda.get_mut(range.clone()),
+                self.edges.gamma.get_mut(range),
+            ) else {
+                continue;
+            };
+            let left = ag.drop_edge(e, lambda, gamma);
             let child = ag.node;
+            let recorded_vl = self.recorded.then_some(ag.record(self.cur).vl);
             let parent = self.slot_to_node(parent_slot);
             self.events.push(FaultEvent::ParentDropped {
                 time: to_f64(t),
@@ -693,13 +863,12 @@ impl<T: RealField + Copy> Agents<T> {
                 parent,
             });
             if left == 0 {
-                let (position, heading) = match (self.recorded, self.virtual_leaders.get(child - 1))
-                {
-                    (true, Some(vl)) => (
+                let (position, heading) = match recorded_vl {
+                    Some(vl) => (
                         vl.position + self.offsets[child],
                         vl.attitude * Vector3::x(),
                     ),
-                    _ => match states.get(child) {
+                    None => match states.get(child) {
                         Some(s) => (s.position, s.attitude * Vector3::x()),
                         None => (Vector3::zeros(), Vector3::x()),
                     },
@@ -709,7 +878,7 @@ impl<T: RealField + Copy> Agents<T> {
                 if let Some(ag) = self.agents.get_mut(slot) {
                     ag.cold.held = Some(held);
                     ag.orphan = true;
-                    ag.status.orphaned_at = Some(to_f64(t));
+                    ag.cold.status.orphaned_at = Some(to_f64(t));
                 }
                 self.events.push(FaultEvent::Orphaned {
                     time: to_f64(t),
@@ -726,6 +895,15 @@ impl<T: RealField + Copy> Agents<T> {
 
     fn agent(&self, node: usize) -> Option<&Agent<T>> {
         self.slot_of.get(node).and_then(|&s| self.agents.get(s))
+    }
+
+    /// The agents of followers `1..=n`, in node order.
+    fn followers(&self) -> impl ExactSizeIterator<Item = &Agent<T>> + '_ {
+        ExactLen(self.slot_of
+            .iter()
+            .skip(1)
+            .filter_map(|&s| self.agents.get(s))
+            , self.slot_of.len().saturating_sub(1))
     }
 }
 
@@ -755,11 +933,11 @@ fn hold_reference<T: RealField + Copy>(
 #[allow(clippy::too_many_arguments)]
 fn run_level<T: RealField + Copy>(
     sh: &Shared<T>,
+    edges: &Edges<T>,
     level: &mut [Agent<T>],
     lower: &[Agent<T>],
     states: &[VehicleState<T>],
-    record: bool,
-    epoch: u64,
+    (record, epoch, w): (bool, u64, usize),
     filled: bool,
     parallel: bool,
 ) -> Result<(), FormationError> {
@@ -769,7 +947,7 @@ fn run_level<T: RealField + Copy>(
         let ok = level
             .par_iter_mut()
             .with_min_len(PARALLEL_MIN_CHUNK)
-            .try_for_each(|ag| ag.evaluate(sh, lower, states, record, epoch, filled))
+            .try_for_each(|ag| ag.evaluate(sh, edges, lower, states, record, epoch, filled, w))
             .is_ok();
         if ok {
             return Ok(());
@@ -778,7 +956,7 @@ fn run_level<T: RealField + Copy>(
     #[cfg(not(feature = "parallel"))]
     let _ = parallel;
     for ag in level.iter_mut() {
-        ag.evaluate(sh, lower, states, record, epoch, filled)?;
+        ag.evaluate(sh, edges, lower, states, record, epoch, filled, w)?;
     }
     Ok(())
 }
@@ -972,48 +1150,73 @@ impl<T: RealField + Copy> Formation<T> {
                 .then((a.1, a.2).cmp(&(b.1, b.2)))
         });
 
-        let agents: Vec<Agent<T>> = slot_node
-            .iter()
-            .map(|&i| {
-                let parents = graph.parents(i);
-                let p = parents.len();
-                let to_t = |x: &f64| nalgebra::convert::<f64, T>(*x);
-                let lambda_row: Vec<T> = lambda_w.row(i).iter().map(to_t).collect();
-                let has_loss = losses.iter().any(|&(_, s, _)| s == slot_of[i]);
-                let reserve = if has_loss { p } else { 0 };
-                Agent {
-                    node: i,
-                    offset: all_offsets[i],
-                    parent_slots: parents.iter().map(|&j| slot_of[j]).collect(),
-                    inbox: vec![blank; p],
-                    lambda: lambda_row.clone(),
-                    gamma: gamma_w.row(i).iter().map(to_t).collect(),
-                    lambda_cfg: lambda_row,
-                    dropped: vec![false; reserve],
-                    degraded: false,
-                    act_edge: Vec::with_capacity(reserve),
-                    act_inbox: Vec::with_capacity(reserve),
-                    act_lambda: Vec::with_capacity(reserve),
-                    act_gamma: Vec::with_capacity(reserve),
-                    orphan: false,
-                    sent: blank,
-                    terms: ParentTerms::new(&params, &blank),
-                    publishes: !graph.children(i).is_empty(),
-                    history: vec![blank; if delay > 0 { delay + 1 } else { 0 }],
-                    inputs: zero_inputs,
+        // The edges in compressed rows, in slot order (a level's edges are contiguous).
+        let to_t = |x: &f64| nalgebra::convert::<f64, T>(*x);
+        let edge_count: usize = slot_node.iter().map(|&i| graph.parents(i).len()).sum();
+        let mut edges = Edges {
+            parent: Vec::with_capacity(edge_count),
+            lambda: Vec::with_capacity(edge_count),
+            gamma: Vec::with_capacity(edge_count),
+        };
+        let mut agents: Vec<Agent<T>> = Vec::with_capacity(nodes);
+        for &i in &slot_node {
+            let parents = graph.parents(i);
+            let p = parents.len();
+            let e0 = edges.parent.len();
+            edges.parent.extend(parents.iter().map(|&j| slot_of[j]));
+            let lambda_row: Vec<T> = lambda_w.row(i).iter().map(to_t).collect();
+            edges.lambda.extend_from_slice(&lambda_row);
+            edges.gamma.extend(gamma_w.row(i).iter().map(to_t));
+            let has_loss = losses.iter().any(|&(_, s, _)| s == slot_of[i]);
+            let reserve = if has_loss { p } else { 0 };
+            // The ideal link reads the parents in place: an inbox only where it is used.
+            let inbox = if link.is_some() || delay > 0 || has_loss {
+                p
+            } else {
+                0
+            };
+            let publishes = !graph.children(i).is_empty();
+            agents.push(Agent {
+                node: i,
+                e0,
+                np: p,
+                offset: all_offsets[i],
+                publishes,
+                degraded: false,
+                orphan: false,
+                sent_finite: publishes && blank.is_finite(),
+                sent: blank,
+                terms: ParentTerms::new(&params, &blank),
+                inputs: zero_inputs,
+                cold: Box::new(Cold {
+                    held: None,
+                    rec: [Record {
+                        measured: blank.state,
+                        law: LawOutput {
+                            inputs: zero_inputs,
+                            thrust_dot: T::zero(),
+                            thrust_ddot: T::zero(),
+                            heading_fallback: false,
+                        },
+                        vl: blank_vl,
+                        held: false,
+                    }; 2],
+                    noise: NoiseSample::zero(),
                     status: FollowerStatus {
                         active_parents: p,
                         ..FollowerStatus::default()
                     },
-                    cold: Box::new(Cold {
-                        held: None,
-                        output: blank_output(),
-                        vl: blank_vl,
-                        noise: NoiseSample::zero(),
-                    }),
-                }
-            })
-            .collect();
+                    inbox: vec![blank; inbox],
+                    lambda_cfg: if has_loss { lambda_row } else { Vec::new() },
+                    dropped: vec![false; reserve],
+                    act_edge: Vec::with_capacity(reserve),
+                    act_inbox: Vec::with_capacity(reserve),
+                    act_lambda: Vec::with_capacity(reserve),
+                    act_gamma: Vec::with_capacity(reserve),
+                    history: vec![blank; if delay > 0 { delay + 1 } else { 0 }],
+                }),
+            });
+        }
         let events = Vec::with_capacity(losses.len() * 2);
         let wind = faults
             .wind
@@ -1032,12 +1235,11 @@ impl<T: RealField + Copy> Formation<T> {
             schedule,
             link,
             agents,
+            edges,
             level_start,
             slot_of,
             offsets: all_offsets,
-            // Placeholders, all overwritten by the initial evaluation below.
-            outputs: vec![blank_output(); n],
-            virtual_leaders: vec![blank_vl; n],
+            cur: 0,
             leader_inputs: LeaderInputs {
                 thrust: T::zero(),
                 thrust_dot: T::zero(),
@@ -1196,30 +1398,59 @@ impl<T: RealField + Copy> Formation<T> {
         &self.agents.offsets
     }
 
-    /// The last control output per follower (follower `i` at index `i − 1`): the
-    /// evaluation at the start of the last step (at the last sample in zero-order-hold
-    /// mode; at `t0` before any step).
-    pub fn outputs(&self) -> &[ControlOutput<T>] {
-        &self.agents.outputs
+    /// The law's outputs of the last recorded evaluation, followers `1..=n` in order:
+    /// `f`, `τ`, `ḟ`, `f̈` and the heading fallback, at the start of the last step (at the
+    /// last sample in zero-order-hold mode; at `t0` before any step). Cheap: what a logger
+    /// reads every step.
+    pub fn law_outputs(&self) -> impl ExactSizeIterator<Item = &LawOutput<T>> + '_ {
+        self.agents.followers().map(|a| &a.record(self.agents.cur).law)
     }
 
-    /// Follower `i`'s last control output (`i` in `1..=n`).
-    pub fn output(&self, follower: usize) -> Option<&ControlOutput<T>> {
-        follower
-            .checked_sub(1)
-            .and_then(|k| self.agents.outputs.get(k))
+    /// Follower `i`'s [`Formation::law_outputs`] entry (`i` in `1..=n`).
+    pub fn law_output(&self, follower: usize) -> Option<&LawOutput<T>> {
+        self.follower_agent(follower)
+            .map(|a| &a.record(self.agents.cur).law)
     }
 
-    /// The virtual leaders recorded with [`Formation::outputs`] (follower `i` at `i − 1`).
-    pub fn virtual_leaders(&self) -> &[VirtualLeader<T>] {
-        &self.agents.virtual_leaders
+    /// The full control output, with the diagnostics (errors, `R_c`, `E`, `Ψ`, `V_p`,
+    /// `V_R`), of the last recorded evaluation (see [`Formation::law_outputs`]),
+    /// followers `1..=n` in order.
+    ///
+    /// Computed on demand from the recorded measured state and tracking reference: the
+    /// same numbers, bit for bit, as the evaluation that ran (which computes only the
+    /// law). Fails only where [`Controller::evaluate`] refuses what the law accepted: a
+    /// Lyapunov value `V_p` (14) or `V_R` (19) overflows. Allocates the returned vector.
+    pub fn outputs(&self) -> Result<Vec<ControlOutput<T>>, FormationError> {
+        let (sh, cur) = (&self.agents.shared, self.agents.cur);
+        self.agents
+            .followers()
+            .map(|a| a.recorded_output(sh, cur))
+            .collect()
+    }
+
+    /// Follower `i`'s [`Formation::outputs`] entry (`i` in `1..=n`; `None` otherwise).
+    pub fn output(&self, follower: usize) -> Option<Result<ControlOutput<T>, FormationError>> {
+        self.follower_agent(follower)
+            .map(|a| a.recorded_output(&self.agents.shared, self.agents.cur))
+    }
+
+    /// The virtual leaders recorded with [`Formation::law_outputs`], followers `1..=n` in
+    /// order (an orphan keeps its last one).
+    pub fn virtual_leaders(&self) -> impl ExactSizeIterator<Item = &VirtualLeader<T>> + '_ {
+        self.agents.followers().map(|a| &a.record(self.agents.cur).vl)
     }
 
     /// Follower `i`'s last virtual leader (`i` in `1..=n`).
     pub fn virtual_leader(&self, follower: usize) -> Option<&VirtualLeader<T>> {
-        follower
-            .checked_sub(1)
-            .and_then(|k| self.agents.virtual_leaders.get(k))
+        self.follower_agent(follower)
+            .map(|a| &a.record(self.agents.cur).vl)
+    }
+
+    fn follower_agent(&self, follower: usize) -> Option<&Agent<T>> {
+        if follower == 0 {
+            return None;
+        }
+        self.agents.agent(follower)
     }
 
     /// The leader's inputs recorded with [`Formation::outputs`].
@@ -1231,18 +1462,18 @@ impl<T: RealField + Copy> Formation<T> {
     ///
     /// After a parent loss the dropped edges read 0 and the others the re-applied (30).
     pub fn gamma(&self, follower: usize) -> &[T] {
-        self.agents
-            .agent(follower)
-            .map_or(&[][..], |a| a.gamma.as_slice())
+        self.follower_agent(follower)
+            .and_then(|a| self.agents.edges.gamma.get(a.e0..a.e0 + a.np))
+            .unwrap_or(&[])
     }
 
     /// The `λ_ij` of follower `i` (eq. (28)), aligned with `graph().parents(i)`.
     ///
     /// After a parent loss the dropped edges read 0 and the others the re-applied (28).
     pub fn lambda(&self, follower: usize) -> &[T] {
-        self.agents
-            .agent(follower)
-            .map_or(&[][..], |a| a.lambda.as_slice())
+        self.follower_agent(follower)
+            .and_then(|a| self.agents.edges.lambda.get(a.e0..a.e0 + a.np))
+            .unwrap_or(&[])
     }
 
     /// The injected faults.
@@ -1252,10 +1483,7 @@ impl<T: RealField + Copy> Formation<T> {
 
     /// Follower `i`'s fault state (`i` in `1..=n`): parents left, orphaned, saturation.
     pub fn status(&self, follower: usize) -> Option<&FollowerStatus> {
-        if follower == 0 {
-            return None;
-        }
-        self.agents.agent(follower).map(|a| &a.status)
+        self.follower_agent(follower).map(|a| &a.cold.status)
     }
 
     /// True when follower `i` has lost all its parents (it then hovers at its last
@@ -1312,34 +1540,6 @@ impl<T: RealField + Copy> Formation<T> {
     /// The shared vehicle parameters.
     pub fn params(&self) -> &VehicleParams<T> {
         &self.agents.shared.params
-    }
-}
-
-/// An all-zero control output (identity rotations), a placeholder for the buffers.
-fn blank_output<T: RealField + Copy>() -> ControlOutput<T> {
-    let z = Vector3::zeros();
-    ControlOutput {
-        inputs: Inputs {
-            thrust: T::zero(),
-            torque: z,
-        },
-        thrust_dot: T::zero(),
-        thrust_ddot: T::zero(),
-        diagnostics: Diagnostics {
-            position_error: z,
-            velocity_error: z,
-            virtual_control: z,
-            intermediate_attitude: Rotation3::identity(),
-            omega_c: z,
-            omega_c_dot: z,
-            attitude_error: Rotation3::identity(),
-            e_e: z,
-            e_omega: z,
-            v_p: T::zero(),
-            v_r: T::zero(),
-            psi: T::zero(),
-            heading_fallback: false,
-        },
     }
 }
 

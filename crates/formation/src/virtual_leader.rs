@@ -230,13 +230,18 @@ impl<T: RealField + Copy> ParentTerms<T> {
     }
 }
 
-/// A parent as [`virtual_leader_from`] sees it: its message, and its [`ParentTerms`]
-/// (computed from the message, or precomputed by the sender).
+/// A parent as [`virtual_leader_from`] sees it: its message, its [`ParentTerms`]
+/// (computed from the message, or precomputed by the sender) and whether the message is
+/// finite (checked here, or once by the sender).
 pub(crate) trait ParentView<'a, T: RealField + Copy> {
     /// The message.
     fn message(&self) -> &'a Message<T>;
     /// The terms derived from it.
     fn terms(&self, params: &VehicleParams<T>) -> ParentTerms<T>;
+    /// [`Message::is_finite`].
+    fn is_finite(&self) -> bool {
+        self.message().is_finite()
+    }
 }
 
 impl<'a, T: RealField + Copy> ParentView<'a, T> for &'a Message<T> {
@@ -250,23 +255,39 @@ impl<'a, T: RealField + Copy> ParentView<'a, T> for &'a Message<T> {
     }
 }
 
-impl<'a, T: RealField + Copy> ParentView<'a, T> for (&'a Message<T>, Option<&'a ParentTerms<T>>) {
+/// What a formation's node publishes in place: its message, the message's
+/// [`ParentTerms`] and its finiteness, both computed once by the sender for all children.
+#[derive(Clone, Copy)]
+pub(crate) struct Published<'a, T: RealField + Copy> {
+    pub(crate) message: &'a Message<T>,
+    pub(crate) terms: &'a ParentTerms<T>,
+    pub(crate) finite: bool,
+}
+
+impl<'a, T: RealField + Copy> ParentView<'a, T> for Published<'a, T> {
     #[inline]
     fn message(&self) -> &'a Message<T> {
-        self.0
+        self.message
     }
     #[inline]
-    fn terms(&self, params: &VehicleParams<T>) -> ParentTerms<T> {
-        match self.1 {
-            Some(t) => *t,
-            None => ParentTerms::new(params, self.0),
-        }
+    fn terms(&self, _: &VehicleParams<T>) -> ParentTerms<T> {
+        *self.terms
+    }
+    #[inline]
+    fn is_finite(&self) -> bool {
+        self.finite
     }
 }
 
 /// [`virtual_leader`] over any (cloneable) sequence of parent messages, so that a
 /// formation can read its parents' messages in place instead of copying them into an
 /// inbox first. Same checks, same arithmetic, same result.
+///
+/// One parent (the common case of a tree, and any follower left with one live parent)
+/// takes a straight-line path: with `γ = λ = 1` (28), (30) the sums have one term and the
+/// iteration (27) stops at the parent, so the virtual leader is the parent's own attitude,
+/// rates, leader estimate and feed-forward (Lemma 5), bit for bit what the loop gives.
+#[inline]
 pub(crate) fn virtual_leader_from<'a, T, P, I>(
     params: &VehicleParams<T>,
     parents: I,
@@ -294,12 +315,42 @@ where
             value: vtol_so3::to_f64(lambda0),
         });
     }
+    match gamma {
+        [g] => single_parent(params, &first, *g, mode),
+        _ => several_parents(params, parents, lambda, gamma, mode),
+    }
+}
 
-    let first = first.message();
-    let inv_m = T::one() / params.mass();
+/// The sums (30)–(33) for one parent with weight `g`, added to `out` (all but the
+/// attitude and, in `Exact` mode, the rates).
+#[inline(always)]
+fn accumulate<T: RealField + Copy>(
+    out: &mut VirtualLeader<T>,
+    m: &Message<T>,
+    terms: &ParentTerms<T>,
+    g: T,
+    inv_m: T,
+    mode: KinematicsMode,
+) {
+    let s = &m.state;
+    out.position += (s.position - m.offset) * g;
+    out.velocity += s.velocity * g;
+    out.feedforward += terms.a * (g * inv_m);
+    out.feedforward_dot += terms.a_dot * (g * inv_m);
+    out.feedforward_ddot += terms.a_ddot * (g * inv_m);
+    out.torque += m.torque * g;
+    if mode == KinematicsMode::Paper {
+        out.angular_velocity += s.angular_velocity * g;
+        out.angular_acceleration += terms.w_dot * g;
+    }
+}
+
+/// A virtual leader with the attitude `r` and every sum at zero.
+#[inline(always)]
+fn zero_leader<T: RealField + Copy>(r: Rotation3<T>) -> VirtualLeader<T> {
     let zero = Vector3::zeros();
-    let mut out = VirtualLeader {
-        attitude: first.state.attitude,
+    VirtualLeader {
+        attitude: r,
         angular_velocity: zero,
         angular_acceleration: zero,
         torque: zero,
@@ -308,52 +359,90 @@ where
         feedforward: zero,
         feedforward_dot: zero,
         feedforward_ddot: zero,
-    };
-    // `Exact`: the attitude jet of (27), started at the first parent.
-    let mut acc = AttitudeJet {
-        r: first.state.attitude,
-        w: zero,
-        w_dot: zero,
+    }
+}
+
+/// The single-parent case of [`virtual_leader_from`] (the loop of [`several_parents`]
+/// with one pass and no geodesic step).
+#[inline]
+fn single_parent<'a, T, P>(
+    params: &VehicleParams<T>,
+    p: &P,
+    g: T,
+    mode: KinematicsMode,
+) -> Result<VirtualLeader<T>, VirtualLeaderError>
+where
+    T: RealField + Copy + 'a,
+    P: ParentView<'a, T>,
+{
+    if !p.is_finite() {
+        return Err(VirtualLeaderError::NonFiniteMessage { index: 0 });
+    }
+    let m = p.message();
+    let terms = p.terms(params);
+    let inv_m = T::one() / params.mass();
+    let mut out = zero_leader(m.state.attitude);
+    accumulate(&mut out, m, &terms, g, inv_m, mode);
+    if mode == KinematicsMode::Exact {
+        // The jet of (27) is the parent's own: `R_j`, `ω_j`, `ω̇_j`.
+        out.angular_velocity = m.state.angular_velocity;
+        out.angular_acceleration = terms.w_dot;
+    }
+    finite_or_error(out)
+}
+
+/// Two or more parents: the sums (30)–(33) and the geodesic iteration (27).
+fn several_parents<'a, T, P, I>(
+    params: &VehicleParams<T>,
+    parents: I,
+    lambda: &[T],
+    gamma: &[T],
+    mode: KinematicsMode,
+) -> Result<VirtualLeader<T>, VirtualLeaderError>
+where
+    T: RealField + Copy + 'a,
+    P: ParentView<'a, T>,
+    I: ExactSizeIterator<Item = P> + Clone,
+{
+    let inv_m = T::one() / params.mass();
+    let mut edges = parents.zip(gamma).zip(lambda);
+    let Some(((first, &g0), _)) = edges.next() else {
+        return Err(VirtualLeaderError::NoParents);
     };
     // One pass: the sums (30)–(33) and the geodesic iteration (27) are independent, so
     // doing them together gives the same values as two passes. A non-finite message is
     // reported before anything is returned, with its index, as a separate check would.
-    for (index, ((p, &g), &l)) in parents.zip(gamma).zip(lambda).enumerate() {
-        let m = p.message();
-        if !m.is_finite() {
-            return Err(VirtualLeaderError::NonFiniteMessage { index });
+    if !first.is_finite() {
+        return Err(VirtualLeaderError::NonFiniteMessage { index: 0 });
+    }
+    let m = first.message();
+    let terms = first.terms(params);
+    // (27); the first parent has λ = 1: the iteration starts at it.
+    let mut out = zero_leader(m.state.attitude);
+    accumulate(&mut out, m, &terms, g0, inv_m, mode);
+    // `Exact`: the attitude jet of (27), started at the first parent.
+    let mut acc = AttitudeJet {
+        r: m.state.attitude,
+        w: m.state.angular_velocity,
+        w_dot: terms.w_dot,
+    };
+    for (k, ((p, &g), &l)) in edges.enumerate() {
+        if !p.is_finite() {
+            return Err(VirtualLeaderError::NonFiniteMessage { index: k + 1 });
         }
+        let m = p.message();
         let s = &m.state;
-        let w = s.angular_velocity;
-        let r = &s.attitude;
-        let ParentTerms {
-            w_dot,
-            a,
-            a_dot,
-            a_ddot,
-        } = p.terms(params);
-        out.position += (s.position - m.offset) * g;
-        out.velocity += s.velocity * g;
-        out.feedforward += a * (g * inv_m);
-        out.feedforward_dot += a_dot * (g * inv_m);
-        out.feedforward_ddot += a_ddot * (g * inv_m);
-        out.torque += m.torque * g;
+        let terms = p.terms(params);
+        accumulate(&mut out, m, &terms, g, inv_m, mode);
         match mode {
-            KinematicsMode::Paper => {
-                out.angular_velocity += w * g;
-                out.angular_acceleration += w_dot * g;
-                // (27); the first parent has λ = 1: the iteration starts at it.
-                if index > 0 {
-                    out.attitude = geodesic(&out.attitude, r, l);
-                }
-            }
+            KinematicsMode::Paper => out.attitude = geodesic(&out.attitude, &s.attitude, l),
             KinematicsMode::Exact => {
-                let jet = AttitudeJet { r: *r, w, w_dot };
-                acc = if index == 0 {
-                    jet
-                } else {
-                    acc.geodesic_step(&jet, l)
+                let jet = AttitudeJet {
+                    r: s.attitude,
+                    w: s.angular_velocity,
+                    w_dot: terms.w_dot,
                 };
+                acc = acc.geodesic_step(&jet, l);
             }
         }
     }
@@ -362,7 +451,13 @@ where
         out.angular_velocity = acc.w;
         out.angular_acceleration = acc.w_dot;
     }
+    finite_or_error(out)
+}
 
+#[inline(always)]
+fn finite_or_error<T: RealField + Copy>(
+    out: VirtualLeader<T>,
+) -> Result<VirtualLeader<T>, VirtualLeaderError> {
     let finite = all_finite_parts(&[
         out.attitude.matrix().as_slice(),
         out.angular_velocity.as_slice(),

@@ -307,7 +307,7 @@ fn accessors() {
     assert_eq!(f.gamma(3), &[0.5, 0.5]);
     assert!(f.output(0).is_none() && f.output(4).is_none() && f.output(3).is_some());
     let p0 = f.states()[1].position;
-    let e_p = f.output(1).unwrap().diagnostics.position_error;
+    let e_p = f.output(1).unwrap().unwrap().diagnostics.position_error;
     // e_p = p_1 − d_10 − p_vt with p_vt = p_0 = 0 for a follower of the leader.
     assert!((e_p - (p0 - f.offsets()[1])).norm() < 1e-12);
     f.step(0.01).unwrap();

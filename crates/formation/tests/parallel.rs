@@ -90,5 +90,6 @@ fn parallel_equals_sequential() {
         assert_eq!(bits(&seq), bits(&par));
         assert_eq!(seq.events(), par.events());
         assert_eq!(seq.outputs(), par.outputs());
+        assert!(seq.law_outputs().eq(par.law_outputs()));
     }
 }

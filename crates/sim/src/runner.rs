@@ -170,7 +170,10 @@ pub fn build_with(
 /// Checks every follower's `E(0) = R_c(0)ᵀR(0)` against Lemma 4's `D = {tr E > −1}` with
 /// the margin [`DOMAIN_MARGIN`] (the formation has evaluated its control law at `t0`).
 pub fn check_domain(formation: &Formation<f64>) -> Result<(), ScenarioError> {
-    for (k, out) in formation.outputs().iter().enumerate() {
+    let outputs = formation
+        .outputs()
+        .map_err(|e| ScenarioError::invalid("followers", &e.to_string()))?;
+    for (k, out) in outputs.iter().enumerate() {
         let trace = out.diagnostics.attitude_error.matrix().trace();
         if !trace.is_finite() || 1.0 + trace <= DOMAIN_MARGIN {
             return Err(ScenarioError::invalid(
@@ -209,7 +212,12 @@ fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>
         ..LogRow::default()
     });
     let offsets = formation.offsets();
-    for (i, (state, out)) in states.iter().skip(1).zip(formation.outputs()).enumerate() {
+    for (i, (state, out)) in states
+        .iter()
+        .skip(1)
+        .zip(formation.law_outputs())
+        .enumerate()
+    {
         let agent = i + 1;
         let d = offsets.get(agent).copied().unwrap_or_else(Vector3::zeros);
         // E = R_0ᵀ R_i; e_ω = ω_i − Eᵀ ω_0 (body-frame rate error, as in (4b)).
@@ -227,7 +235,7 @@ fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>
             attitude_error_deg: vtol_so3::angle(&e).to_degrees(),
             velocity_error: arr(&(state.velocity - leader.velocity)),
             rate_error: arr(&(state.angular_velocity - e.inverse() * leader.angular_velocity)),
-            heading_fallback: out.diagnostics.heading_fallback,
+            heading_fallback: out.heading_fallback,
         });
     }
 }
@@ -309,12 +317,12 @@ pub fn simulate(
             });
         }
         let f_d = formation.leader_inputs().thrust;
-        for (x, out) in extrema.iter_mut().zip(formation.outputs()) {
+        for (x, out) in extrema.iter_mut().zip(formation.law_outputs()) {
             x.update(
                 t,
                 out.inputs.thrust,
                 out.inputs.torque.norm(),
-                out.diagnostics.heading_fallback,
+                out.heading_fallback,
                 f_d,
                 band,
             );

@@ -268,8 +268,12 @@ pub fn draw(
                                     .iter()
                                     .copied()
                                     .filter(|&i| {
-                                        f.output(i).is_none_or(|o| {
-                                            vtol_so3::angle(&o.diagnostics.attitude_error) > limit
+                                        f.output(i).is_none_or(|o| match o {
+                                            Ok(o) => {
+                                                vtol_so3::angle(&o.diagnostics.attitude_error)
+                                                    > limit
+                                            }
+                                            Err(_) => true,
                                         })
                                     })
                                     .collect();
@@ -306,8 +310,11 @@ pub fn draw(
             accepted.ok_or_else(|| fail("the graph has no follower".into(), total(&draws)))?
         }
     };
+    let outputs = formation
+        .outputs()
+        .map_err(|e| fail(e.to_string(), total(&draws)))?;
     Ok(Drawn {
-        initial_attitude_error: max_attitude_error(formation.outputs()),
+        initial_attitude_error: max_attitude_error(&outputs),
         scenario: s,
         formation,
         attitude_draws: total(&draws),
