@@ -1,5 +1,6 @@
 //! One full control evaluation (thrust, `R_c`, closed-form `ω_c`, `ω̇_c`, torque, Lyapunov
-//! values) against one dynamics right-hand side (1), in the same run.
+//! values), the same law without diagnostics (`evaluate_law`, the per-step path) and one
+//! dynamics right-hand side (1), in the same run.
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use nalgebra::Vector3;
@@ -31,6 +32,9 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("control");
     group.bench_function("evaluate", |b| {
         b.iter(|| controller.evaluate(black_box(&state), black_box(&reference)))
+    });
+    group.bench_function("evaluate_law", |b| {
+        b.iter(|| controller.evaluate_law(black_box(&state), black_box(&reference)))
     });
     group.bench_function("from_leader", |b| {
         b.iter(|| {

@@ -1,9 +1,9 @@
 //! The coupled-attitude tracking law of Section III: thrust (11)–(12), intermediate attitude
 //! (5)–(7) and torque (16), with the Lyapunov values (14) and (19) as diagnostics.
 
-use nalgebra::{RealField, Rotation3, Vector3};
+use nalgebra::{Matrix3, RealField, Rotation3, Vector3};
 use vtol_dynamics::{Inputs, VehicleParams, VehicleState, all_finite_parts};
-use vtol_so3::{attitude_error, to_f64};
+use vtol_so3::{attitude_error, attitude_error_vector, to_f64};
 
 use crate::error::ControlError;
 use crate::gains::Gains;
@@ -62,6 +62,37 @@ pub struct ControlOutput<T: RealField + Copy> {
     pub thrust_ddot: T,
     /// Intermediate quantities and Lyapunov values.
     pub diagnostics: Diagnostics<T>,
+}
+
+/// What a vehicle needs to fly and what it publishes to its children: `(f, τ)` of (12),
+/// (16) and `ḟ`, `f̈`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LawOutput<T: RealField + Copy> {
+    /// `f = m‖F‖` (12), N, and `τ` (16), N·m, body frame.
+    pub inputs: Inputs<T>,
+    /// `ḟ = m b3cᵀ Ḟ`, N/s.
+    pub thrust_dot: T,
+    /// `f̈ = m (ḃ3cᵀ Ḟ + b3cᵀ F̈)`, N/s².
+    pub thrust_ddot: T,
+    /// True when the Remark 4 fallback heading was blended in (see [`crate::intermediate`]).
+    pub heading_fallback: bool,
+}
+
+/// The intermediates of one evaluation that the diagnostics report (see
+/// [`Controller::evaluate`]).
+struct Core<T: RealField + Copy> {
+    law: LawOutput<T>,
+    e_p: Vector3<T>,
+    e_v: Vector3<T>,
+    f_vec: Vector3<T>,
+    /// `√(1 + e_pᵀe_p)`, for `V_p` (14).
+    sat_p_root: T,
+    rc: IntermediateAttitude<T>,
+    /// `E = R_cᵀ R`.
+    e: Matrix3<T>,
+    e_e: Vector3<T>,
+    e_omega: Vector3<T>,
 }
 
 /// The tracking controller of Theorem 1 for one vehicle.
@@ -146,18 +177,87 @@ impl<T: RealField + Copy> Controller<T> {
         (f, sat_p, sat_v)
     }
 
-    /// One evaluation of the law for `state` tracking `reference`.
+    /// One evaluation of the law for `state` tracking `reference`, with the diagnostics.
     ///
-    /// `e_p, e_v`; `F` (11); `f = m‖F‖` (12); `R_c` (5)–(7); `ω_c`, `ω̇_c` in closed form
-    /// along the true dynamics (`ė_v = a_ff − (f/m) R e3`,
-    /// `ë_v = ȧ_ff − (ḟ/m) R e3 − (f/m) R ω̂ e3`, with this evaluation's `f`, `ḟ`);
-    /// `E = R_cᵀR`, `e_E` (17), `Ψ`; `e_ω = ω − Eᵀω_c`; `τ` (16) with the hat of `e_ω`
-    /// (erratum 2) and the vehicle's own gyroscopic term (erratum 7); `V_p` (14), `V_R` (19).
+    /// The law is [`Controller::evaluate_law`]'s (the same core, bit for bit); this adds
+    /// `Ψ` (19), `V_p` (14), `V_R` (19) and the intermediates. Besides the errors of
+    /// `evaluate_law` it reports [`ControlError::NonFinite`] when `V_p` or `V_R` overflow
+    /// (`‖e_p‖ ≳ 1e154` m or `‖e_ω‖ ≳ 1e154` rad/s, where the squares overflow while
+    /// `σ(e_p)` still saturates and `τ` can stay finite).
     pub fn evaluate(
         &self,
         state: &VehicleState<T>,
         reference: &TrackingReference<T>,
     ) -> Result<ControlOutput<T>, ControlError> {
+        let core = self.core(state, reference)?;
+        let one = T::one();
+        let half = nalgebra::convert::<f64, T>(0.5);
+        let e = Rotation3::from_matrix_unchecked(core.e);
+        // Cannot fail: `core` passed the same checks (`attitude_error_vector`).
+        let err = attitude_error(&e)?;
+        let v_p = self.gains.k1 * (core.sat_p_root - one) + half * core.e_v.norm_squared();
+        let v_r = self.gains.alpha1 * err.psi
+            + half * core.e_omega.dot(&(self.params.inertia() * core.e_omega));
+        if !(v_p.is_finite() && v_r.is_finite()) {
+            return Err(ControlError::NonFinite {
+                what: "control output (overflow)",
+            });
+        }
+        let law = core.law;
+        Ok(ControlOutput {
+            inputs: law.inputs,
+            thrust_dot: law.thrust_dot,
+            thrust_ddot: law.thrust_ddot,
+            diagnostics: Diagnostics {
+                position_error: core.e_p,
+                velocity_error: core.e_v,
+                virtual_control: core.f_vec,
+                intermediate_attitude: core.rc.rotation,
+                omega_c: core.rc.omega_c,
+                omega_c_dot: core.rc.omega_c_dot,
+                attitude_error: e,
+                e_e: core.e_e,
+                e_omega: core.e_omega,
+                v_p,
+                v_r,
+                psi: err.psi,
+                heading_fallback: law.heading_fallback,
+            },
+        })
+    }
+
+    /// One evaluation of the law for `state` tracking `reference`: `(f, τ)` of (12), (16)
+    /// and `ḟ`, `f̈`, without the diagnostics (no `Ψ`, `V_p`, `V_R`; the per-step path of a
+    /// simulation).
+    ///
+    /// `e_p, e_v`; `F` (11); `f = m‖F‖` (12); `R_c` (5)–(7); `ω_c`, `ω̇_c` in closed form
+    /// along the true dynamics (`ė_v = a_ff − (f/m) R e3`,
+    /// `ë_v = ȧ_ff − (ḟ/m) R e3 − (f/m) R ω̂ e3`, with this evaluation's `f`, `ḟ`);
+    /// `E = R_cᵀR`, `e_E` (17); `e_ω = ω − Eᵀω_c`; `τ` (16) with the hat of `e_ω`
+    /// (erratum 2) and the vehicle's own gyroscopic term (erratum 7).
+    ///
+    /// Errors: [`ControlError::NonFinite`] for a non-finite state or reference or an
+    /// overflowing output, [`ControlError::VanishingVirtualControl`] when `‖F‖ ≤ √ε`,
+    /// [`ControlError::HeadingSingular`] (Remark 4), [`ControlError::OutsideDomain`] when
+    /// `1 + tr E ≤ √ε` (outside Lemma 4's D, with round-off margin).
+    #[inline]
+    pub fn evaluate_law(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+    ) -> Result<LawOutput<T>, ControlError> {
+        self.core(state, reference).map(|core| core.law)
+    }
+
+    /// The law itself, shared by [`Controller::evaluate`] and
+    /// [`Controller::evaluate_law`]; inlined into both so that `evaluate_law` drops what
+    /// only the diagnostics read.
+    #[inline(always)]
+    fn core(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+    ) -> Result<Core<T>, ControlError> {
         if !state.is_finite() {
             return Err(ControlError::NonFinite {
                 what: "vehicle state",
@@ -169,9 +269,8 @@ impl<T: RealField + Copy> Controller<T> {
             });
         }
         let one = T::one();
-        let half = nalgebra::convert::<f64, T>(0.5);
         let m = self.params.mass();
-        let j = self.params.inertia();
+        let j = *self.params.inertia();
         let Gains {
             k1,
             k2,
@@ -215,57 +314,46 @@ impl<T: RealField + Copy> Controller<T> {
         // (5)–(7) and the closed-form ω_c, ω̇_c.
         let rc = IntermediateAttitude::new(normalized.unit, &reference.heading_jet(), &a_ff)?;
 
-        // E = R_cᵀ R, e_E (17), Ψ (19).
-        let e =
-            Rotation3::from_matrix_unchecked(rc.rotation.matrix().tr_mul(state.attitude.matrix()));
-        let trace = e.matrix().trace();
+        // E = R_cᵀ R, e_E (17) (no Ψ: only the diagnostics need it).
+        let e = rc.rotation.matrix().tr_mul(r);
+        let trace = e.trace();
         if trace <= domain_margin::<T>() - one {
             return Err(ControlError::OutsideDomain {
                 trace: to_f64(trace),
             });
         }
-        let err = attitude_error(&e)?;
-        let et_omega_c = e.matrix().tr_mul(&rc.omega_c);
+        let e_e = attitude_error_vector(&Rotation3::from_matrix_unchecked(e))?;
+        let et_omega_c = e.tr_mul(&rc.omega_c);
         let e_omega = omega - et_omega_c;
-        let j_omega = j * omega;
-        // (16).
-        let torque = -err.vector * alpha1
-            - e_omega * alpha2
-            - j_omega.cross(&omega)
-            - j * e_omega.cross(&et_omega_c)
-            + j * e.matrix().tr_mul(&rc.omega_c_dot);
+        // (16): −α1 e_E − α2 e_ω − (Jω)^∧ω − J ê_ω Eᵀω_c + J Eᵀω̇_c, the two J terms as one
+        // product.
+        let torque = -e_e * alpha1 - e_omega * alpha2 - (j * omega).cross(&omega)
+            + j * (e.tr_mul(&rc.omega_c_dot) - e_omega.cross(&et_omega_c));
 
-        let v_p = k1 * (sat_p.root - one) + half * e_v.norm_squared();
-        let v_r = alpha1 * err.psi + half * e_omega.dot(&(j * e_omega));
-        let out = ControlOutput {
+        let law = LawOutput {
             inputs: Inputs { thrust, torque },
             thrust_dot: m * normalized.norm.dot,
             thrust_ddot: m * normalized.norm.ddot,
-            diagnostics: Diagnostics {
-                position_error: e_p,
-                velocity_error: e_v,
-                virtual_control: f_vec,
-                intermediate_attitude: rc.rotation,
-                omega_c: rc.omega_c,
-                omega_c_dot: rc.omega_c_dot,
-                attitude_error: e,
-                e_e: err.vector,
-                e_omega,
-                v_p,
-                v_r,
-                psi: err.psi,
-                heading_fallback: rc.heading_fallback,
-            },
+            heading_fallback: rc.heading_fallback,
         };
         if !all_finite_parts(&[
-            &[thrust, out.thrust_dot, out.thrust_ddot, v_r, v_p],
+            &[thrust, law.thrust_dot, law.thrust_ddot],
             torque.as_slice(),
-            rc.omega_c_dot.as_slice(),
         ]) {
             return Err(ControlError::NonFinite {
                 what: "control output (overflow)",
             });
         }
-        Ok(out)
+        Ok(Core {
+            law,
+            e_p,
+            e_v,
+            f_vec,
+            sat_p_root: sat_p.root,
+            rc,
+            e,
+            e_e,
+            e_omega,
+        })
     }
 }

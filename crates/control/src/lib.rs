@@ -24,7 +24,7 @@ pub mod jet;
 mod reference;
 mod rotor;
 
-pub use controller::{ControlOutput, Controller, Diagnostics};
+pub use controller::{ControlOutput, Controller, Diagnostics, LawOutput};
 pub use error::ControlError;
 pub use gains::Gains;
 pub use intermediate::{HEADING_FALLBACK_THRESHOLD, IntermediateAttitude};

@@ -1,4 +1,4 @@
-//! `Controller::evaluate` (and `TrackingReference::from_leader`) allocate nothing.
+//! `Controller::evaluate`, `Controller::evaluate_law` (and `TrackingReference::from_leader`) allocate nothing.
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -49,8 +49,9 @@ fn evaluate_does_not_allocate() {
         s.position.x = k as f64 * 0.01;
         let r = TrackingReference::from_leader(&p, &leader, &inputs);
         acc += c.evaluate(&s, &r).unwrap().inputs.thrust;
+        acc += c.evaluate_law(&s, &r).unwrap().inputs.thrust;
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     assert!(acc > 0.0);
-    assert_eq!(after - before, 0, "evaluate allocated");
+    assert_eq!(after - before, 0, "evaluate or evaluate_law allocated");
 }

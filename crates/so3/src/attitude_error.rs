@@ -1,6 +1,6 @@
 //! The attitude error vector `e_E` (17) and error function Ψ (19) of Lemma 4.
 
-use nalgebra::{RealField, Rotation3, Vector3};
+use nalgebra::{Matrix3, RealField, Rotation3, Vector3};
 
 use crate::error::So3Error;
 use crate::hat::vee_antisymmetric;
@@ -18,6 +18,32 @@ pub struct AttitudeError<T: RealField + Copy> {
     pub trace: T,
 }
 
+/// `e_E` (17) with `1 + tr E` and `tr E`, after the checks of [`attitude_error`]: `E`
+/// finite, `0 < 1 + tr E < ∞` (so that `ln(1 + tr E)` in Ψ is finite too) and `e_E` finite.
+#[inline]
+fn checked_vector<T: RealField + Copy>(m: &Matrix3<T>) -> Result<(Vector3<T>, T, T), So3Error> {
+    if !all_finite(m) {
+        return Err(So3Error::NonFinite {
+            what: "attitude error E",
+        });
+    }
+    let trace = m.trace();
+    let one_plus = T::one() + trace;
+    // `!(x > 0)` rather than `x <= 0`: also refuses a NaN (not possible for a finite E).
+    if !(one_plus > T::zero() && one_plus.is_finite()) {
+        return Err(So3Error::OutsideDomain {
+            trace: to_f64(trace),
+        });
+    }
+    let vector = vee_antisymmetric(m) / (c::<T>(2.0) * one_plus);
+    if !all_finite(&vector) {
+        return Err(So3Error::OutsideDomain {
+            trace: to_f64(trace),
+        });
+    }
+    Ok((vector, one_plus, trace))
+}
+
 /// `e_E` (17) and Ψ (19) of `E`, defined on `D = {tr E > −1}` (Lemma 4).
 ///
 /// Along `Ė = E ê_ω`, `Ψ̇ = e_Eᵀ e_ω` (the identity behind eq. (20)).
@@ -26,25 +52,18 @@ pub struct AttitudeError<T: RealField + Copy> {
 /// inf/NaN. Near the boundary, `1 + tr E = 4 cos²(θ/2)` is read from the entries of `E`,
 /// so its relative accuracy is `~ε / (π − θ)²`.
 pub fn attitude_error<T: RealField + Copy>(e: &Rotation3<T>) -> Result<AttitudeError<T>, So3Error> {
-    let m = e.matrix();
-    if !all_finite(m) {
-        return Err(So3Error::NonFinite {
-            what: "attitude error E",
-        });
-    }
-    let trace = m.trace();
-    let one_plus = T::one() + trace;
-    if one_plus <= T::zero() {
-        return Err(So3Error::OutsideDomain {
-            trace: to_f64(trace),
-        });
-    }
-    let vector = vee_antisymmetric(m) / (c::<T>(2.0) * one_plus);
+    let (vector, one_plus, trace) = checked_vector(e.matrix())?;
+    // Finite: `0 < 1 + tr E < ∞` was checked (ln of a subnormal is still finite).
     let psi = c::<T>(2.0).ln() - c::<T>(0.5) * one_plus.ln();
-    if !(psi.is_finite() && vector.iter().all(|x| x.is_finite())) {
-        return Err(So3Error::OutsideDomain {
-            trace: to_f64(trace),
-        });
-    }
     Ok(AttitudeError { vector, psi, trace })
+}
+
+/// `e_E` (17) alone, for the torque (16): [`attitude_error`] without Ψ and its logarithm,
+/// with the same checks and errors (`attitude_error_vector(e)` is `Ok(v)` exactly when
+/// `attitude_error(e)` is `Ok(a)`, and then `v == a.vector` bit for bit).
+#[inline]
+pub fn attitude_error_vector<T: RealField + Copy>(
+    e: &Rotation3<T>,
+) -> Result<Vector3<T>, So3Error> {
+    checked_vector(e.matrix()).map(|(vector, _, _)| vector)
 }

@@ -7,7 +7,7 @@ use core::f64::consts::PI;
 use common::*;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
-use vtol_so3::{So3Error, attitude_error, exp};
+use vtol_so3::{So3Error, attitude_error, attitude_error_vector, exp};
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(256))]
@@ -131,4 +131,43 @@ fn non_finite_is_rejected() {
         attitude_error(&e),
         Err(So3Error::OutsideDomain { .. })
     ));
+}
+
+/// A 3×3 matrix with entries of `M` replaced by special values at random positions: NaN,
+/// ±∞ and huge entries whose trace or `e_E` overflows.
+fn perturbed(r: Rotation3<f64>, picks: Vec<(usize, u8)>) -> Rotation3<f64> {
+    let mut m = *r.matrix();
+    for (k, which) in picks {
+        m[k % 9] = match which % 5 {
+            0 => f64::NAN,
+            1 => f64::INFINITY,
+            2 => f64::NEG_INFINITY,
+            3 => f64::MAX,
+            _ => -1.0 - m[k % 9], // may push tr E to or below −1
+        };
+    }
+    Rotation3::from_matrix_unchecked(m)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// `attitude_error_vector` is `attitude_error` without Ψ: the same `e_E` bit for bit and
+    /// the same error, on rotations, near-π rotations and matrices with NaN/∞/huge entries.
+    #[test]
+    fn vector_alone_agrees_with_attitude_error(
+        r in prop_oneof![rotation(), near_pi_rotation()],
+        picks in prop::collection::vec((0usize..9, any::<u8>()), 0..3),
+    ) {
+        let e = perturbed(r, picks);
+        match (attitude_error(&e), attitude_error_vector(&e)) {
+            (Ok(a), Ok(v)) => {
+                prop_assert_eq!(a.vector, v);
+                // Ok also means Ψ is finite (the domain check covers ln).
+                prop_assert!(a.psi.is_finite());
+            }
+            (Err(a), Err(v)) => prop_assert_eq!(a, v),
+            (a, v) => prop_assert!(false, "{a:?} vs {v:?}"),
+        }
+    }
 }

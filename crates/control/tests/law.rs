@@ -1,0 +1,193 @@
+//! `Controller::evaluate_law` is `Controller::evaluate` without the diagnostics: the same
+//! inputs and thrust rates bit for bit and the same errors, on ordinary draws, on the edge
+//! cases of every error path and on states and references with NaN, ±∞ or huge entries.
+mod common;
+
+use common::*;
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use proptest::prelude::*;
+use vtol_control::{ControlError, Controller, TrackingReference};
+use vtol_dynamics::{LeaderInputs, VehicleState};
+
+/// Agreement of the two entry points at one point. Both run the same private core, so the
+/// outputs must be identical (`==` on every f64, no tolerance); errors are compared by
+/// their `Debug` text so that a NaN payload (e.g. `‖F‖ = NaN`) compares equal to itself.
+fn agree(
+    c: &Controller<f64>,
+    s: &VehicleState<f64>,
+    r: &TrackingReference<f64>,
+) -> Result<(), TestCaseError> {
+    match (c.evaluate(s, r), c.evaluate_law(s, r)) {
+        (Ok(full), Ok(law)) => {
+            prop_assert_eq!(full.inputs.thrust.to_bits(), law.inputs.thrust.to_bits());
+            for i in 0..3 {
+                prop_assert_eq!(
+                    full.inputs.torque[i].to_bits(),
+                    law.inputs.torque[i].to_bits()
+                );
+            }
+            prop_assert_eq!(full.thrust_dot.to_bits(), law.thrust_dot.to_bits());
+            prop_assert_eq!(full.thrust_ddot.to_bits(), law.thrust_ddot.to_bits());
+            prop_assert_eq!(full.diagnostics.heading_fallback, law.heading_fallback);
+        }
+        // The one documented difference: evaluate also refuses an overflowing V_p or V_R,
+        // which needs ‖e_p‖ or ‖e_ω‖ beyond ~1e154 (squares overflow at 1.8e308), so some
+        // input entry must be at least that large.
+        (Err(ControlError::NonFinite { what }), Ok(law))
+            if what == "control output (overflow)" && law.inputs.is_finite() =>
+        {
+            let mut s = *s;
+            let mut r = *r;
+            let largest = scalars(&mut s, &mut r)
+                .into_iter()
+                .fold(0.0f64, |m, x| m.max(x.abs()));
+            prop_assert!(largest > 1e150, "{s:?} {r:?}");
+        }
+        (Err(a), Err(b)) => prop_assert_eq!(format!("{a:?}"), format!("{b:?}")),
+        (a, b) => prop_assert!(false, "evaluate {a:?} vs evaluate_law {b:?}"),
+    }
+    Ok(())
+}
+
+/// The 18 state and 24 reference scalars, for injecting special values.
+fn scalars<'a>(
+    s: &'a mut VehicleState<f64>,
+    r: &'a mut TrackingReference<f64>,
+) -> Vec<&'a mut f64> {
+    let mut out: Vec<&mut f64> = Vec::new();
+    out.extend(s.position.iter_mut());
+    out.extend(s.velocity.iter_mut());
+    // Rotation3 exposes no mutable matrix; the attitude is perturbed separately.
+    out.extend(s.angular_velocity.iter_mut());
+    for v in [
+        &mut r.position,
+        &mut r.velocity,
+        &mut r.feedforward,
+        &mut r.feedforward_dot,
+        &mut r.feedforward_ddot,
+        &mut r.heading,
+        &mut r.heading_dot,
+        &mut r.heading_ddot,
+    ] {
+        out.extend(v.iter_mut());
+    }
+    out
+}
+
+fn special(which: u8) -> f64 {
+    match which % 6 {
+        0 => f64::NAN,
+        1 => f64::INFINITY,
+        2 => f64::NEG_INFINITY,
+        3 => 1e200,
+        4 => -1e160,
+        _ => 0.0,
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// Ordinary draws: a leader reference (2) and a follower far from it, fast rotations.
+    #[test]
+    fn agree_on_leader_references(
+        leader in state(50.0, 5.0, 2.0),
+        follower in state(200.0, 50.0, 5.0),
+        f_d in 43.3f64..100.0,
+        f_dot in -5.0f64..5.0,
+        f_ddot in -5.0f64..5.0,
+        tau in vec3(1.0),
+    ) {
+        let p = params();
+        let inputs = LeaderInputs { thrust: f_d, thrust_dot: f_dot, thrust_ddot: f_ddot, torque: tau };
+        let r = TrackingReference::from_leader(&p, &leader, &inputs);
+        agree(&controller(), &follower, &r)?;
+    }
+
+    /// Raw references (any feed-forward, any heading, also near `b3c`: the Remark 4 zone
+    /// and its singular point; small `a_ff` and errors: vanishing `F`) and attitudes far
+    /// from `R_c` (near the boundary of D), with up to three scalars replaced by NaN, ±∞,
+    /// huge values or 0, and possibly a non-rotation attitude with huge entries.
+    #[test]
+    fn agree_with_errors_and_special_values(
+        follower in state(2.0, 2.0, 3.0),
+        pos in vec3(2.0), vel in vec3(2.0),
+        ff in vec3(12.0), ffd in vec3(5.0), ffdd in vec3(5.0),
+        heading in vec3(1.0), hd in vec3(2.0), hdd in vec3(2.0),
+        picks in prop::collection::vec((0usize..42, any::<u8>()), 0..4),
+        attitude_scale in prop_oneof![Just(1.0), Just(-1.0), Just(1e200), Just(f64::NAN)],
+    ) {
+        let mut s = follower;
+        let mut r = TrackingReference {
+            position: pos, velocity: vel,
+            feedforward: ff, feedforward_dot: ffd, feedforward_ddot: ffdd,
+            heading, heading_dot: hd, heading_ddot: hdd,
+        };
+        {
+            let mut xs = scalars(&mut s, &mut r);
+            for (k, which) in picks {
+                // k indexes the 42 state and reference scalars; the 9 attitude entries are
+                // set through `attitude_scale`.
+                let n = xs.len();
+                *xs[k % n] = special(which);
+            }
+        }
+        s.attitude = Rotation3::from_matrix_unchecked(s.attitude.matrix() * attitude_scale);
+        agree(&controller(), &s, &r)?;
+    }
+}
+
+/// One deterministic case per error path (the random draws hit some of them rarely).
+#[test]
+fn agree_on_every_error_path() {
+    let c = controller();
+    let p = params();
+    let hover = TrackingReference::set_point(&p, Vector3::zeros(), Rotation3::identity()).unwrap();
+    let rest = VehicleState::at_rest(Vector3::zeros(), Rotation3::identity());
+    let check = |s: &VehicleState<f64>, r: &TrackingReference<f64>, expect: &str| {
+        let law = c.evaluate_law(s, r);
+        let tag = match &law {
+            Ok(_) => "Ok",
+            Err(ControlError::NonFinite { .. }) => "NonFinite",
+            Err(ControlError::VanishingVirtualControl { .. }) => "Vanishing",
+            Err(ControlError::HeadingSingular { .. }) => "HeadingSingular",
+            Err(ControlError::OutsideDomain { .. }) => "OutsideDomain",
+            Err(_) => "other",
+        };
+        assert_eq!(tag, expect, "{law:?}");
+        agree(&c, s, r).unwrap();
+    };
+    check(&rest, &hover, "Ok");
+    // Vanishing F (reading note 9).
+    let mut r = hover;
+    r.feedforward = Vector3::zeros();
+    check(&rest, &r, "Vanishing");
+    // b1d ∥ b3c and a_ff ∥ b1d: no Remark 4 secondary direction.
+    let mut r = hover;
+    r.heading = Vector3::z();
+    check(&rest, &r, "HeadingSingular");
+    // b1d ∥ b3c with a usable secondary direction: the fallback, flagged.
+    let mut r = hover;
+    let s = VehicleState::at_rest(Vector3::new(2.0, 0.0, 0.0), Rotation3::identity());
+    r.heading = c.virtual_control(&s.position, &s.velocity, &r).normalize();
+    check(&s, &r, "Ok");
+    assert!(c.evaluate_law(&s, &r).unwrap().heading_fallback);
+    // R = R_c exp(π e1): outside D.
+    let flip =
+        Rotation3::from_matrix_unchecked(Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0)));
+    check(
+        &VehicleState::at_rest(Vector3::zeros(), flip),
+        &hover,
+        "OutsideDomain",
+    );
+    // Non-finite state and reference, and an overflowing output.
+    let mut s = rest;
+    s.angular_velocity.z = f64::INFINITY;
+    check(&s, &hover, "NonFinite");
+    let mut r = hover;
+    r.heading_ddot.y = f64::NAN;
+    check(&rest, &r, "NonFinite");
+    let mut s = rest;
+    s.velocity.x = 1e200;
+    check(&s, &hover, "NonFinite");
+}
