@@ -14,7 +14,9 @@
 //! [`hover_leader`].
 
 use nalgebra::{RealField, Rotation3, Vector3};
-use vtol_control::{ControlError, ControlOutput, Controller, Gains, TrackingReference};
+use vtol_control::{
+    ControlError, ControlOutput, Controller, Gains, LawOutput, TrackingReference,
+};
 use vtol_dynamics::{
     ConstantSchedule, DynamicsError, InputSchedule, Inputs, LeaderInputs, Method, MultiStepper,
     QuadMixer, StepError, VehicleParams, VehicleState,
@@ -31,33 +33,6 @@ use crate::virtual_leader::{
     virtual_leader_from,
 };
 use crate::weights::{LambdaConfig, WeightError, gamma_row, gamma_weights, lambda_weights};
-
-/// The law's part of a control output (shim until vtol-control has `LawOutput`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LawOutput<T: RealField + Copy> {
-    /// `f`, `τ`.
-    pub inputs: Inputs<T>,
-    /// `ḟ`.
-    pub thrust_dot: T,
-    /// `f̈`.
-    pub thrust_ddot: T,
-    /// Remark 4 fallback.
-    pub heading_fallback: bool,
-}
-
-#[inline]
-fn control_law<T: RealField + Copy>(
-    c: &Controller<T>,
-    s: &VehicleState<T>,
-    r: &TrackingReference<T>,
-) -> Result<LawOutput<T>, ControlError> {
-    c.evaluate(s, r).map(|o| LawOutput {
-        inputs: o.inputs,
-        thrust_dot: o.thrust_dot,
-        thrust_ddot: o.thrust_ddot,
-        heading_fallback: o.diagnostics.heading_fallback,
-    })
-}
 
 /// When the followers' control law is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -403,12 +378,13 @@ impl<T: RealField + Copy> Agent<T> {
         }
     }
 
-    /// Publishes `sent`: its terms and finiteness, when the node has children.
+    /// What the children read in place (no delay, ideal link).
     #[inline]
-    fn publish_terms(&mut self, params: &VehicleParams<T>) {
-        if self.publishes {
-            self.sent_finite = self.sent.is_finite();
-            self.terms = ParentTerms::new(params, &self.sent);
+    fn published_view(&self) -> Published<'_, T> {
+        Published {
+            message: &self.sent,
+            terms: &self.terms,
+            finite: self.sent_finite,
         }
     }
 
@@ -474,81 +450,21 @@ impl<T: RealField + Copy> Agent<T> {
             }
             None => truth,
         };
-        let vl_err = |source| FormationError::VirtualLeader {
-            follower: i,
-            source,
-        };
         let held = if self.orphan { self.cold.held } else { None };
-        let vl = if held.is_some() {
-            Ok(None)
-        } else if direct {
-            // Without delay a parent publishes `sent`, with its `terms` and finiteness
-            // computed once. A missing slot cannot happen (slots are built from the
-            // graph); it is reported as a length mismatch.
-            let parents = parent_slots.iter().filter_map(|&ps| {
-                lower.get(ps).map(|a| Published {
-                    message: &a.sent,
-                    terms: &a.terms,
-                    finite: a.sent_finite,
-                })
-            });
-            match parent_slots {
-                // The common case without the iterator (Lemma 5, see `virtual_leader_from`).
-                [ps] => match lower.get(*ps) {
-                    Some(a) => virtual_leader_from(
-                        &sh.params,
-                        core::iter::once(Published {
-                            message: &a.sent,
-                            terms: &a.terms,
-                            finite: a.sent_finite,
-                        }),
-                        lambda,
-                        gamma,
-                        sh.kinematics,
-                    ),
-                    None => Err(VirtualLeaderError::LengthMismatch {
-                        parents: 0,
-                        lambda: lambda.len(),
-                        gamma: gamma.len(),
-                    }),
-                },
-                _ => virtual_leader_from(
-                    &sh.params,
-                    ExactLen(parents, parent_slots.len()),
-                    lambda,
-                    gamma,
-                    sh.kinematics,
-                ),
-            }
-            .map(Some)
-        } else {
-            let cold = &mut *self.cold;
-            if self.degraded {
-                for (dst, &e) in cold.act_inbox.iter_mut().zip(&cold.act_edge) {
-                    if let Some(src) = cold.inbox.get(e) {
-                        *dst = *src;
-                    }
-                }
-                virtual_leader(
-                    &sh.params,
-                    &cold.act_inbox,
-                    &cold.act_lambda,
-                    &cold.act_gamma,
-                    sh.kinematics,
-                )
-            } else {
-                virtual_leader(&sh.params, &cold.inbox, lambda, gamma, sh.kinematics)
-            }
-            .map(Some)
-        };
-        let reference = match (vl.map_err(vl_err)?, held) {
-            (Some(vl), _) => {
+        let reference = match held {
+            None => {
+                let vl = self
+                    .virtual_leader(sh, lower, (parent_slots, lambda, gamma), direct)
+                    .map_err(|source| FormationError::VirtualLeader {
+                        follower: i,
+                        source,
+                    })?;
                 if record && let Some(r) = self.cold.rec.get_mut(w) {
                     r.vl = vl;
                 }
                 vl.reference(&self.offset)
             }
-            (None, Some(held)) => {
+            Some(held) => {
                 if record {
                     // An orphan keeps its last virtual leader.
                     let last = self.cold.rec.get(w ^ 1).map(|r| r.vl);
@@ -558,27 +474,24 @@ impl<T: RealField + Copy> Agent<T> {
                 }
                 held
             }
-            (None, None) => {
-                return Err(FormationError::InvalidConfig {
-                    field: "faults",
-                    reason: "orphan without a hold reference (value: the follower)",
-                    value: i as f64,
-                });
-            }
         };
-        let law = match control_law(&sh.controller, measured, &reference) {
+        let law = match sh.controller.evaluate_law(measured, &reference) {
             Ok(law) => law,
             Err(e) => return Err(FormationError::control(i, e)),
         };
-        self.sent = Message {
-            state: *measured,
-            offset: self.offset,
-            thrust: law.inputs.thrust,
-            thrust_dot: law.thrust_dot,
-            thrust_ddot: law.thrust_ddot,
-            torque: law.inputs.torque,
-        };
-        self.publish_terms(&sh.params);
+        let sent = &mut self.sent;
+        sent.state = *measured;
+        sent.offset = self.offset;
+        sent.thrust = law.inputs.thrust;
+        sent.thrust_dot = law.thrust_dot;
+        sent.thrust_ddot = law.thrust_ddot;
+        sent.torque = law.inputs.torque;
+        if self.publishes {
+            // Finite: the law refuses a non-finite state and output, and the offset was
+            // checked at construction.
+            self.sent_finite = true;
+            self.terms = ParentTerms::new(&sh.params, &self.sent);
+        }
         self.inputs = match &sh.mixer {
             Some(mixer) => {
                 let cmd =
@@ -605,6 +518,70 @@ impl<T: RealField + Copy> Agent<T> {
             self.push_history(epoch, sh.delay);
         }
         Ok(())
+    }
+
+    /// The virtual leader (26)–(32) from the parents' messages: read in place (`direct`,
+    /// the ideal link without delay) or from the inbox (all of it, or the live edges
+    /// after a parent loss).
+    #[inline]
+    fn virtual_leader(
+        &mut self,
+        sh: &Shared<T>,
+        lower: &[Agent<T>],
+        (parent_slots, lambda, gamma): (&[usize], &[T], &[T]),
+        direct: bool,
+    ) -> Result<VirtualLeader<T>, VirtualLeaderError> {
+        if direct {
+            // Without delay a parent publishes `sent`, with its `terms` and finiteness
+            // computed once. A missing slot cannot happen (slots are built from the
+            // graph); it is reported as a length mismatch.
+            return match parent_slots {
+                // The common case without the iterator (Lemma 5, see `virtual_leader_from`).
+                [ps] => match lower.get(*ps) {
+                    Some(a) => virtual_leader_from(
+                        &sh.params,
+                        core::iter::once(a.published_view()),
+                        lambda,
+                        gamma,
+                        sh.kinematics,
+                    ),
+                    None => Err(VirtualLeaderError::LengthMismatch {
+                        parents: 0,
+                        lambda: lambda.len(),
+                        gamma: gamma.len(),
+                    }),
+                },
+                _ => virtual_leader_from(
+                    &sh.params,
+                    ExactLen(
+                        parent_slots
+                            .iter()
+                            .filter_map(|&ps| lower.get(ps).map(Agent::published_view)),
+                        parent_slots.len(),
+                    ),
+                    lambda,
+                    gamma,
+                    sh.kinematics,
+                ),
+            };
+        }
+        let cold = &mut *self.cold;
+        if self.degraded {
+            for (dst, &e) in cold.act_inbox.iter_mut().zip(&cold.act_edge) {
+                if let Some(src) = cold.inbox.get(e) {
+                    *dst = *src;
+                }
+            }
+            virtual_leader(
+                &sh.params,
+                &cold.act_inbox,
+                &cold.act_lambda,
+                &cold.act_gamma,
+                sh.kinematics,
+            )
+        } else {
+            virtual_leader(&sh.params, &cold.inbox, lambda, gamma, sh.kinematics)
+        }
     }
 
     /// The full control output of the last recorded evaluation, with the diagnostics:
@@ -749,15 +726,18 @@ impl<T: RealField + Copy> Agents<T> {
         if let (Some(s0), Some(a0), Some(u0)) =
             (states.first(), self.agents.first_mut(), inputs.first_mut())
         {
-            a0.sent = Message {
-                state: *s0,
-                offset: Vector3::zeros(),
-                thrust: li.thrust,
-                thrust_dot: li.thrust_dot,
-                thrust_ddot: li.thrust_ddot,
-                torque: li.torque,
-            };
-            a0.publish_terms(&self.shared.params);
+            let sent = &mut a0.sent;
+            sent.state = *s0;
+            sent.offset = Vector3::zeros();
+            sent.thrust = li.thrust;
+            sent.thrust_dot = li.thrust_dot;
+            sent.thrust_ddot = li.thrust_ddot;
+            sent.torque = li.torque;
+            if a0.publishes {
+                // The leader's state is the integrator's: checked here, once per stage.
+                a0.sent_finite = a0.sent.is_finite();
+                a0.terms = ParentTerms::new(&self.shared.params, &a0.sent);
+            }
             *u0 = li.inputs();
             if record {
                 a0.push_history(epoch, delay);
