@@ -14,9 +14,7 @@
 //! [`hover_leader`].
 
 use nalgebra::{RealField, Rotation3, Vector3};
-use vtol_control::{
-    ControlError, ControlOutput, Controller, Gains, LawOutput, TrackingReference,
-};
+use vtol_control::{ControlError, ControlOutput, Controller, Gains, LawOutput, TrackingReference};
 use vtol_dynamics::{
     ConstantSchedule, DynamicsError, InputSchedule, Inputs, LeaderInputs, Method, MultiStepper,
     QuadMixer, StepError, VehicleParams, VehicleState,
@@ -269,6 +267,10 @@ struct Shared<T: RealField + Copy> {
     seed: u64,
     /// Message delay `k`, control periods.
     delay: usize,
+    /// True without link, delay, sensor noise and parent losses: every message's state is
+    /// then the sender's stage state, which children read in place from the integrator's
+    /// states (`Message::state` is not written).
+    state_in_place: bool,
 }
 
 /// The graph's edges in compressed rows by agent slot: agent `a`'s edges are
@@ -308,7 +310,8 @@ struct Agent<T: RealField + Copy> {
     sent: Message<T>,
     /// `ParentTerms` of `sent`, for the children (kept up to date when `publishes`).
     terms: ParentTerms<T>,
-    /// What the plant gets.
+    /// What the plant gets (when the slot order is not the node order; else it goes
+    /// straight into the integrator's input slice).
     inputs: Inputs<T>,
     /// Records touched at most once per control period and the fault machinery, kept
     /// out of line so that a level of agents (what every evaluation walks) stays dense.
@@ -380,9 +383,19 @@ impl<T: RealField + Copy> Agent<T> {
 
     /// What the children read in place (no delay, ideal link).
     #[inline]
-    fn published_view(&self) -> Published<'_, T> {
+    fn published_view<'a>(
+        &'a self,
+        sh: &Shared<T>,
+        states: &'a [VehicleState<T>],
+    ) -> Published<'a, T> {
+        let state = if sh.state_in_place {
+            states.get(self.node).unwrap_or(&self.sent.state)
+        } else {
+            &self.sent.state
+        };
         Published {
             message: &self.sent,
+            state,
             terms: &self.terms,
             finite: self.sent_finite,
         }
@@ -396,6 +409,7 @@ impl<T: RealField + Copy> Agent<T> {
     }
 
     /// Algorithm 1, steps 2–7, for this follower (all parents already evaluated).
+    /// Returns what the plant gets.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn evaluate(
@@ -408,7 +422,7 @@ impl<T: RealField + Copy> Agent<T> {
         epoch: u64,
         inbox_filled: bool,
         w: usize,
-    ) -> Result<(), FormationError> {
+    ) -> Result<Inputs<T>, FormationError> {
         let i = self.node;
         let range = self.e0..self.e0 + self.np;
         let (Some(parent_slots), Some(lambda), Some(gamma)) = (
@@ -454,7 +468,7 @@ impl<T: RealField + Copy> Agent<T> {
         let reference = match held {
             None => {
                 let vl = self
-                    .virtual_leader(sh, lower, (parent_slots, lambda, gamma), direct)
+                    .virtual_leader(sh, lower, states, (parent_slots, lambda, gamma), direct)
                     .map_err(|source| FormationError::VirtualLeader {
                         follower: i,
                         source,
@@ -479,20 +493,23 @@ impl<T: RealField + Copy> Agent<T> {
             Ok(law) => law,
             Err(e) => return Err(FormationError::control(i, e)),
         };
-        let sent = &mut self.sent;
-        sent.state = *measured;
-        sent.offset = self.offset;
-        sent.thrust = law.inputs.thrust;
-        sent.thrust_dot = law.thrust_dot;
-        sent.thrust_ddot = law.thrust_ddot;
-        sent.torque = law.inputs.torque;
+        // Only children read the message (a leaf's `sent` is never read).
         if self.publishes {
+            let sent = &mut self.sent;
+            if !sh.state_in_place {
+                sent.state = *measured;
+            }
+            sent.offset = self.offset;
+            sent.thrust = law.inputs.thrust;
+            sent.thrust_dot = law.thrust_dot;
+            sent.thrust_ddot = law.thrust_ddot;
+            sent.torque = law.inputs.torque;
             // Finite: the law refuses a non-finite state and output, and the offset was
             // checked at construction.
             self.sent_finite = true;
-            self.terms = ParentTerms::new(&sh.params, &self.sent);
+            self.terms = ParentTerms::of(&sh.params, measured, &self.sent);
         }
-        self.inputs = match &sh.mixer {
+        let inputs = match &sh.mixer {
             Some(mixer) => {
                 let cmd =
                     mixer
@@ -517,7 +534,7 @@ impl<T: RealField + Copy> Agent<T> {
             }
             self.push_history(epoch, sh.delay);
         }
-        Ok(())
+        Ok(inputs)
     }
 
     /// The virtual leader (26)–(32) from the parents' messages: read in place (`direct`,
@@ -528,6 +545,7 @@ impl<T: RealField + Copy> Agent<T> {
         &mut self,
         sh: &Shared<T>,
         lower: &[Agent<T>],
+        states: &[VehicleState<T>],
         (parent_slots, lambda, gamma): (&[usize], &[T], &[T]),
         direct: bool,
     ) -> Result<VirtualLeader<T>, VirtualLeaderError> {
@@ -540,7 +558,7 @@ impl<T: RealField + Copy> Agent<T> {
                 [ps] => match lower.get(*ps) {
                     Some(a) => virtual_leader_from(
                         &sh.params,
-                        core::iter::once(a.published_view()),
+                        core::iter::once(a.published_view(sh, states)),
                         lambda,
                         gamma,
                         sh.kinematics,
@@ -556,7 +574,7 @@ impl<T: RealField + Copy> Agent<T> {
                     ExactLen(
                         parent_slots
                             .iter()
-                            .filter_map(|&ps| lower.get(ps).map(Agent::published_view)),
+                            .filter_map(|&ps| lower.get(ps).map(|a| a.published_view(sh, states))),
                         parent_slots.len(),
                     ),
                     lambda,
@@ -689,6 +707,9 @@ struct Agents<T: RealField + Copy> {
     level_start: Vec<usize>,
     /// The slot of every node.
     slot_of: Vec<usize>,
+    /// True when slot `k` holds node `k` for every `k` (graphs numbered level by level,
+    /// the usual case): the followers then write their inputs in place.
+    node_order: bool,
     /// `offsets[i] = d_i0`, `offsets[0] = 0`.
     offsets: Vec<Vector3<T>>,
     leader_inputs: LeaderInputs<T>,
@@ -726,17 +747,25 @@ impl<T: RealField + Copy> Agents<T> {
         if let (Some(s0), Some(a0), Some(u0)) =
             (states.first(), self.agents.first_mut(), inputs.first_mut())
         {
+            let in_place = self.shared.state_in_place;
             let sent = &mut a0.sent;
-            sent.state = *s0;
+            if !in_place {
+                sent.state = *s0;
+            }
             sent.offset = Vector3::zeros();
             sent.thrust = li.thrust;
             sent.thrust_dot = li.thrust_dot;
             sent.thrust_ddot = li.thrust_ddot;
             sent.torque = li.torque;
             if a0.publishes {
-                // The leader's state is the integrator's: checked here, once per stage.
-                a0.sent_finite = a0.sent.is_finite();
-                a0.terms = ParentTerms::new(&self.shared.params, &a0.sent);
+                // The leader's state is the integrator's: checked here, once per stage
+                // (its inputs were checked above, its offset is zero).
+                a0.sent_finite = if in_place {
+                    s0.is_finite()
+                } else {
+                    a0.sent.is_finite()
+                };
+                a0.terms = ParentTerms::of(&self.shared.params, s0, &a0.sent);
             }
             *u0 = li.inputs();
             if record {
@@ -757,14 +786,9 @@ impl<T: RealField + Copy> Agents<T> {
             let filled = match &mut self.link {
                 Some(link) => {
                     for ag in level.iter_mut() {
-                        let slots = self
-                            .edges
-                            .parent
-                            .get(ag.e0..ag.e0 + ag.np)
-                            .unwrap_or(&[]);
+                        let slots = self.edges.parent.get(ag.e0..ag.e0 + ag.np).unwrap_or(&[]);
                         let cold = &mut *ag.cold;
-                        for (k, (&ps, dst)) in slots.iter().zip(cold.inbox.iter_mut()).enumerate()
-                        {
+                        for (k, (&ps, dst)) in slots.iter().zip(cold.inbox.iter_mut()).enumerate() {
                             if cold.dropped.get(k) == Some(&true) {
                                 continue;
                             }
@@ -783,6 +807,17 @@ impl<T: RealField + Copy> Agents<T> {
                 }
                 None => false,
             };
+            // In node order, the level's inputs are one slice: written in place.
+            let slots = inputs.len();
+            let out = if self.node_order {
+                Some(inputs.get_mut(a..b).ok_or(FormationError::InvalidConfig {
+                    field: "inputs",
+                    reason: "fewer input slots than vehicles (value: the count)",
+                    value: slots as f64,
+                })?)
+            } else {
+                None
+            };
             run_level(
                 &self.shared,
                 &self.edges,
@@ -790,13 +825,16 @@ impl<T: RealField + Copy> Agents<T> {
                 lower,
                 states,
                 (record, epoch, self.cur ^ 1),
+                out,
                 filled,
                 self.parallel,
             )?;
         }
-        for ag in self.agents.iter().skip(1) {
-            if let Some(u) = inputs.get_mut(ag.node) {
-                *u = ag.inputs;
+        if !self.node_order {
+            for ag in self.agents.iter().skip(1) {
+                if let Some(u) = inputs.get_mut(ag.node) {
+                    *u = ag.inputs;
+                }
             }
         }
         if record {
@@ -879,11 +917,13 @@ impl<T: RealField + Copy> Agents<T> {
 
     /// The agents of followers `1..=n`, in node order.
     fn followers(&self) -> impl ExactSizeIterator<Item = &Agent<T>> + '_ {
-        ExactLen(self.slot_of
-            .iter()
-            .skip(1)
-            .filter_map(|&s| self.agents.get(s))
-            , self.slot_of.len().saturating_sub(1))
+        ExactLen(
+            self.slot_of
+                .iter()
+                .skip(1)
+                .filter_map(|&s| self.agents.get(s)),
+            self.slot_of.len().saturating_sub(1),
+        )
     }
 }
 
@@ -907,9 +947,10 @@ fn hold_reference<T: RealField + Copy>(
 }
 
 /// Evaluates the followers of one hierarchy level; their parents (in `lower`) are done.
-/// In parallel mode the level is split into disjoint chunks; on error the level is
-/// re-run sequentially so the error reported is the first in level order, as without
-/// `parallel`.
+/// Each follower's inputs go to `out` (aligned with `level`) if given, else to
+/// `Agent::inputs`. In parallel mode the level is split into disjoint chunks; on error
+/// the level is re-run sequentially so the error reported is the first in level order,
+/// as without `parallel`.
 #[allow(clippy::too_many_arguments)]
 fn run_level<T: RealField + Copy>(
     sh: &Shared<T>,
@@ -918,25 +959,45 @@ fn run_level<T: RealField + Copy>(
     lower: &[Agent<T>],
     states: &[VehicleState<T>],
     (record, epoch, w): (bool, u64, usize),
+    mut out: Option<&mut [Inputs<T>]>,
     filled: bool,
     parallel: bool,
 ) -> Result<(), FormationError> {
     #[cfg(feature = "parallel")]
     if parallel && level.len() >= 2 * PARALLEL_MIN_CHUNK {
         use rayon::prelude::*;
-        let ok = level
-            .par_iter_mut()
-            .with_min_len(PARALLEL_MIN_CHUNK)
-            .try_for_each(|ag| ag.evaluate(sh, edges, lower, states, record, epoch, filled, w))
-            .is_ok();
+        let eval =
+            |ag: &mut Agent<T>| ag.evaluate(sh, edges, lower, states, record, epoch, filled, w);
+        let ok = match out.as_deref_mut() {
+            Some(out) => level
+                .par_iter_mut()
+                .zip(out.par_iter_mut())
+                .with_min_len(PARALLEL_MIN_CHUNK)
+                .try_for_each(|(ag, u)| eval(ag).map(|x| *u = x))
+                .is_ok(),
+            None => level
+                .par_iter_mut()
+                .with_min_len(PARALLEL_MIN_CHUNK)
+                .try_for_each(|ag| eval(ag).map(|x| ag.inputs = x))
+                .is_ok(),
+        };
         if ok {
             return Ok(());
         }
     }
     #[cfg(not(feature = "parallel"))]
     let _ = parallel;
-    for ag in level.iter_mut() {
-        ag.evaluate(sh, edges, lower, states, record, epoch, filled, w)?;
+    match out {
+        Some(out) => {
+            for (ag, u) in level.iter_mut().zip(out.iter_mut()) {
+                *u = ag.evaluate(sh, edges, lower, states, record, epoch, filled, w)?;
+            }
+        }
+        None => {
+            for ag in level.iter_mut() {
+                ag.inputs = ag.evaluate(sh, edges, lower, states, record, epoch, filled, w)?;
+            }
+        }
     }
     Ok(())
 }
@@ -1211,12 +1272,17 @@ impl<T: RealField + Copy> Formation<T> {
                 mixer,
                 seed: faults.seed,
                 delay,
+                state_in_place: link.is_none()
+                    && delay == 0
+                    && faults.sensor_noise.is_none()
+                    && losses.is_empty(),
             },
             schedule,
             link,
             agents,
             edges,
             level_start,
+            node_order: slot_node.iter().enumerate().all(|(k, &i)| k == i),
             slot_of,
             offsets: all_offsets,
             cur: 0,
@@ -1383,7 +1449,9 @@ impl<T: RealField + Copy> Formation<T> {
     /// last sample in zero-order-hold mode; at `t0` before any step). Cheap: what a logger
     /// reads every step.
     pub fn law_outputs(&self) -> impl ExactSizeIterator<Item = &LawOutput<T>> + '_ {
-        self.agents.followers().map(|a| &a.record(self.agents.cur).law)
+        self.agents
+            .followers()
+            .map(|a| &a.record(self.agents.cur).law)
     }
 
     /// Follower `i`'s [`Formation::law_outputs`] entry (`i` in `1..=n`).
@@ -1417,7 +1485,9 @@ impl<T: RealField + Copy> Formation<T> {
     /// The virtual leaders recorded with [`Formation::law_outputs`], followers `1..=n` in
     /// order (an orphan keeps its last one).
     pub fn virtual_leaders(&self) -> impl ExactSizeIterator<Item = &VirtualLeader<T>> + '_ {
-        self.agents.followers().map(|a| &a.record(self.agents.cur).vl)
+        self.agents
+            .followers()
+            .map(|a| &a.record(self.agents.cur).vl)
     }
 
     /// Follower `i`'s last virtual leader (`i` in `1..=n`).

@@ -14,7 +14,7 @@
 use nalgebra::{RealField, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 use vtol_control::TrackingReference;
-use vtol_dynamics::{VehicleParams, all_finite_parts};
+use vtol_dynamics::{VehicleParams, VehicleState, all_finite_parts};
 use vtol_so3::{exp, geodesic, log, right_jacobian, right_jacobian_derivative, right_jacobian_inv};
 
 use crate::message::Message;
@@ -211,9 +211,14 @@ impl<T: RealField + Copy> ParentTerms<T> {
     /// `(f R e₃)¨ = f̈ R e₃ + 2 ḟ R (ω × e₃) + f R (ω × (ω × e₃) + ω̇ × e₃)`.
     #[inline]
     pub(crate) fn new(params: &VehicleParams<T>, m: &Message<T>) -> Self {
+        Self::of(params, &m.state, m)
+    }
+
+    /// [`ParentTerms::new`] with the sender's state `s` given apart (`m.state` unread).
+    #[inline]
+    pub(crate) fn of(params: &VehicleParams<T>, s: &VehicleState<T>, m: &Message<T>) -> Self {
         let e3 = Vector3::z();
         let two = T::one() + T::one();
-        let s = &m.state;
         let w = s.angular_velocity;
         let w_dot = params.angular_acceleration(&w, &m.torque);
         let we3 = w.cross(&e3);
@@ -236,6 +241,10 @@ impl<T: RealField + Copy> ParentTerms<T> {
 pub(crate) trait ParentView<'a, T: RealField + Copy> {
     /// The message.
     fn message(&self) -> &'a Message<T>;
+    /// The sender's state (`message().state`, or the same state read in place).
+    fn state(&self) -> &'a VehicleState<T> {
+        &self.message().state
+    }
     /// The terms derived from it.
     fn terms(&self, params: &VehicleParams<T>) -> ParentTerms<T>;
     /// [`Message::is_finite`].
@@ -257,9 +266,12 @@ impl<'a, T: RealField + Copy> ParentView<'a, T> for &'a Message<T> {
 
 /// What a formation's node publishes in place: its message, the message's
 /// [`ParentTerms`] and its finiteness, both computed once by the sender for all children.
+/// The state is read from `state`: the message's own, or (without sensor noise) the
+/// integrator's stage state it would be a copy of.
 #[derive(Clone, Copy)]
 pub(crate) struct Published<'a, T: RealField + Copy> {
     pub(crate) message: &'a Message<T>,
+    pub(crate) state: &'a VehicleState<T>,
     pub(crate) terms: &'a ParentTerms<T>,
     pub(crate) finite: bool,
 }
@@ -268,6 +280,10 @@ impl<'a, T: RealField + Copy> ParentView<'a, T> for Published<'a, T> {
     #[inline]
     fn message(&self) -> &'a Message<T> {
         self.message
+    }
+    #[inline]
+    fn state(&self) -> &'a VehicleState<T> {
+        self.state
     }
     #[inline]
     fn terms(&self, _: &VehicleParams<T>) -> ParentTerms<T> {
@@ -326,13 +342,13 @@ where
 #[inline(always)]
 fn accumulate<T: RealField + Copy>(
     out: &mut VirtualLeader<T>,
+    s: &VehicleState<T>,
     m: &Message<T>,
     terms: &ParentTerms<T>,
     g: T,
     inv_m: T,
     mode: KinematicsMode,
 ) {
-    let s = &m.state;
     out.position += (s.position - m.offset) * g;
     out.velocity += s.velocity * g;
     out.feedforward += terms.a * (g * inv_m);
@@ -378,14 +394,14 @@ where
     if !p.is_finite() {
         return Err(VirtualLeaderError::NonFiniteMessage { index: 0 });
     }
-    let m = p.message();
+    let (m, s) = (p.message(), p.state());
     let terms = p.terms(params);
     let inv_m = T::one() / params.mass();
-    let mut out = zero_leader(m.state.attitude);
-    accumulate(&mut out, m, &terms, g, inv_m, mode);
+    let mut out = zero_leader(s.attitude);
+    accumulate(&mut out, s, m, &terms, g, inv_m, mode);
     if mode == KinematicsMode::Exact {
         // The jet of (27) is the parent's own: `R_j`, `ω_j`, `ω̇_j`.
-        out.angular_velocity = m.state.angular_velocity;
+        out.angular_velocity = s.angular_velocity;
         out.angular_acceleration = terms.w_dot;
     }
     finite_or_error(out)
@@ -415,25 +431,24 @@ where
     if !first.is_finite() {
         return Err(VirtualLeaderError::NonFiniteMessage { index: 0 });
     }
-    let m = first.message();
+    let (m, s) = (first.message(), first.state());
     let terms = first.terms(params);
     // (27); the first parent has λ = 1: the iteration starts at it.
-    let mut out = zero_leader(m.state.attitude);
-    accumulate(&mut out, m, &terms, g0, inv_m, mode);
+    let mut out = zero_leader(s.attitude);
+    accumulate(&mut out, s, m, &terms, g0, inv_m, mode);
     // `Exact`: the attitude jet of (27), started at the first parent.
     let mut acc = AttitudeJet {
-        r: m.state.attitude,
-        w: m.state.angular_velocity,
+        r: s.attitude,
+        w: s.angular_velocity,
         w_dot: terms.w_dot,
     };
     for (k, ((p, &g), &l)) in edges.enumerate() {
         if !p.is_finite() {
             return Err(VirtualLeaderError::NonFiniteMessage { index: k + 1 });
         }
-        let m = p.message();
-        let s = &m.state;
+        let (m, s) = (p.message(), p.state());
         let terms = p.terms(params);
-        accumulate(&mut out, m, &terms, g, inv_m, mode);
+        accumulate(&mut out, s, m, &terms, g, inv_m, mode);
         match mode {
             KinematicsMode::Paper => out.attitude = geodesic(&out.attitude, &s.attitude, l),
             KinematicsMode::Exact => {
@@ -473,5 +488,142 @@ fn finite_or_error<T: RealField + Copy>(
         Ok(out)
     } else {
         Err(VirtualLeaderError::NonFinite)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn vec3(r: f64) -> impl Strategy<Value = Vector3<f64>> {
+        prop::array::uniform3(-r..r).prop_map(Vector3::from)
+    }
+
+    fn message() -> impl Strategy<Value = Message<f64>> {
+        (
+            vec3(50.0),
+            vec3(5.0),
+            vec3(1.5),
+            vec3(2.0),
+            vec3(30.0),
+            (0.0..80.0f64, -20.0..20.0f64, -20.0..20.0f64),
+            vec3(1.0),
+        )
+            .prop_map(|(p, v, u, w, d, (f, fd, fdd), tau)| Message {
+                state: VehicleState {
+                    position: p,
+                    velocity: v,
+                    attitude: exp(&u),
+                    angular_velocity: w,
+                },
+                offset: d,
+                thrust: f,
+                thrust_dot: fd,
+                thrust_ddot: fdd,
+                torque: tau,
+            })
+    }
+
+    fn bits(vl: &VirtualLeader<f64>) -> Vec<u64> {
+        [
+            vl.attitude.matrix().as_slice(),
+            vl.angular_velocity.as_slice(),
+            vl.angular_acceleration.as_slice(),
+            vl.torque.as_slice(),
+            vl.position.as_slice(),
+            vl.velocity.as_slice(),
+            vl.feedforward.as_slice(),
+            vl.feedforward_dot.as_slice(),
+            vl.feedforward_ddot.as_slice(),
+        ]
+        .concat()
+        .iter()
+        .map(|x| x.to_bits())
+        .collect()
+    }
+
+    proptest! {
+        /// The straight-line single-parent path is the general loop's one pass, bit for
+        /// bit (signs of zero included), in both kinematics modes; and it is Lemma 5's
+        /// virtual leader: the parent's own attitude, rates, leader estimate `p_j − d_j0`,
+        /// velocity and feed-forward `(f_j/m) R_j e₃` (exactly, as `γ = 1`).
+        #[test]
+        fn single_parent_is_the_loop_and_lemma_5(m in message()) {
+            let params = VehicleParams::paper();
+            for mode in [KinematicsMode::Paper, KinematicsMode::Exact] {
+                let fast = single_parent(&params, &&m, 1.0, mode).unwrap();
+                let slow = several_parents(&params, [&m].into_iter(), &[1.0], &[1.0], mode)
+                    .unwrap();
+                prop_assert_eq!(bits(&fast), bits(&slow));
+                let public = virtual_leader(&params, &[m], &[1.0], &[1.0], mode).unwrap();
+                prop_assert_eq!(bits(&public), bits(&fast));
+                let s = &m.state;
+                let inv_m = 1.0 / params.mass();
+                prop_assert_eq!(fast.attitude, s.attitude);
+                prop_assert_eq!(fast.angular_velocity, s.angular_velocity);
+                prop_assert_eq!(
+                    fast.angular_acceleration,
+                    params.angular_acceleration(&s.angular_velocity, &m.torque)
+                );
+                prop_assert_eq!(fast.position, s.position - m.offset);
+                prop_assert_eq!(fast.velocity, s.velocity);
+                prop_assert_eq!(fast.torque, m.torque);
+                prop_assert_eq!(
+                    fast.feedforward,
+                    s.attitude.matrix().column(2) * m.thrust * inv_m
+                );
+            }
+        }
+
+        /// With several parents, the published (precomputed) terms and the terms computed
+        /// from the messages give the same virtual leader, bit for bit.
+        #[test]
+        fn published_terms_equal_computed(a in message(), b in message(), l in 0.05..0.95f64) {
+            let params = VehicleParams::paper();
+            let (lambda, gamma) = ([1.0, l], [1.0 - l, l]);
+            let terms = [ParentTerms::new(&params, &a), ParentTerms::new(&params, &b)];
+            let msgs = [a, b];
+            for mode in [KinematicsMode::Paper, KinematicsMode::Exact] {
+                let views = msgs.iter().zip(&terms).map(|(m, t)| Published {
+                    message: m,
+                    state: &m.state,
+                    terms: t,
+                    finite: m.is_finite(),
+                });
+                let fast = virtual_leader_from(&params, views, &lambda, &gamma, mode).unwrap();
+                let slow = virtual_leader(&params, &msgs, &lambda, &gamma, mode).unwrap();
+                prop_assert_eq!(bits(&fast), bits(&slow));
+            }
+        }
+    }
+
+    /// A non-finite parent is reported with its index on both paths.
+    #[test]
+    fn non_finite_parent_is_named() {
+        let params = VehicleParams::paper();
+        let mut m = Message {
+            state: VehicleState::at_rest(Vector3::zeros(), Rotation3::identity()),
+            offset: Vector3::zeros(),
+            thrust: 43.4,
+            thrust_dot: 0.0,
+            thrust_ddot: 0.0,
+            torque: Vector3::zeros(),
+        };
+        m.thrust_ddot = f64::NAN;
+        let ok = Message {
+            thrust_ddot: 0.0,
+            ..m
+        };
+        let one = virtual_leader(&params, &[m], &[1.0], &[1.0], KinematicsMode::Paper);
+        assert_eq!(one, Err(VirtualLeaderError::NonFiniteMessage { index: 0 }));
+        let two = virtual_leader(
+            &params,
+            &[ok, m],
+            &[1.0, 0.5],
+            &[0.5, 0.5],
+            KinematicsMode::Exact,
+        );
+        assert_eq!(two, Err(VirtualLeaderError::NonFiniteMessage { index: 1 }));
     }
 }

@@ -6,13 +6,35 @@ use nalgebra::Vector3;
 use vtol_control::Gains;
 use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
 use vtol_formation::{
-    FaultConfig, Formation, FormationConfig, ParentLoss, SensorNoise, Wind, layered,
+    Edge, FaultConfig, Formation, FormationConfig, Graph, ParentLoss, SensorNoise, Wind, layered,
 };
 use vtol_so3::exp;
 
 fn formation(n: usize, faults: FaultConfig) -> Formation<f64> {
+    formation_on(layered(n, 200, 3, 5).unwrap(), faults)
+}
+
+/// `layered(n, 200, 3, 5)` with the followers numbered backwards (`i ↦ n + 1 − i`): every
+/// parent has a larger index than its children, so the level order of the agents is not
+/// the node order.
+fn reversed(n: usize) -> Graph {
+    let g = layered(n, 200, 3, 5).unwrap();
+    let flip = |i: usize| if i == 0 { 0 } else { n + 1 - i };
+    let edges: Vec<Edge> = g
+        .edges()
+        .iter()
+        .map(|e| Edge {
+            child: flip(e.child),
+            parent: flip(e.parent),
+            weight: e.weight,
+        })
+        .collect();
+    Graph::new(n, &edges).unwrap()
+}
+
+fn formation_on(graph: Graph, faults: FaultConfig) -> Formation<f64> {
+    let n = graph.followers();
     // Width 200: levels long enough to be split (the parallel path needs ≥ 64).
-    let graph = layered(n, 200, 3, 5).unwrap();
     let offsets: Vec<_> = (0..n)
         .map(|k| Vector3::new((k % 20) as f64 * 4.0, (k / 20) as f64 * 4.0, -10.0))
         .collect();
@@ -92,4 +114,22 @@ fn parallel_equals_sequential() {
         assert_eq!(seq.outputs(), par.outputs());
         assert!(seq.law_outputs().eq(par.law_outputs()));
     }
+}
+
+/// The same with agents whose level order is not the node order (inputs gathered from the
+/// agents instead of written in place).
+#[test]
+fn parallel_equals_sequential_out_of_node_order() {
+    let g = reversed(600);
+    assert!(g.parents(600).is_empty() || g.parents(600).iter().all(|&p| p == 0));
+    assert!((1..=600).any(|i| g.parents(i).iter().any(|&p| p > i)));
+    let mut seq = formation_on(g.clone(), FaultConfig::default());
+    let mut par = formation_on(g, FaultConfig::default());
+    par.set_parallel(true);
+    for _ in 0..20 {
+        seq.step(0.01).unwrap();
+        par.step(0.01).unwrap();
+    }
+    assert_eq!(bits(&seq), bits(&par));
+    assert_eq!(seq.outputs(), par.outputs());
 }

@@ -261,31 +261,31 @@ pub fn draw(
             for level in graph.hierarchy().iter().skip(1) {
                 accepted = None;
                 while accepted.is_none() {
-                    let failing: Vec<usize> =
-                        match build(&states).map_err(|e| fail(e, total(&draws)))? {
-                            Ok(f) => {
-                                let bad: Vec<usize> = level
-                                    .iter()
-                                    .copied()
-                                    .filter(|&i| {
-                                        f.output(i).is_none_or(|o| match o {
-                                            Ok(o) => {
-                                                vtol_so3::angle(&o.diagnostics.attitude_error)
-                                                    > limit
-                                            }
-                                            Err(_) => true,
-                                        })
+                    let failing: Vec<usize> = match build(&states)
+                        .map_err(|e| fail(e, total(&draws)))?
+                    {
+                        Ok(f) => {
+                            let bad: Vec<usize> = level
+                                .iter()
+                                .copied()
+                                .filter(|&i| {
+                                    f.output(i).is_none_or(|o| match o {
+                                        Ok(o) => {
+                                            vtol_so3::angle(&o.diagnostics.attitude_error) > limit
+                                        }
+                                        Err(_) => true,
                                     })
-                                    .collect();
-                                if bad.is_empty() {
-                                    accepted = Some(f);
-                                }
-                                bad
+                                })
+                                .collect();
+                            if bad.is_empty() {
+                                accepted = Some(f);
                             }
-                            // Exactly at the boundary tr E = −1 the formation refuses to build.
-                            Err(FormationError::OutsideDomain { follower, .. }) => vec![follower],
-                            Err(e) => return Err(fail(e.to_string(), total(&draws))),
-                        };
+                            bad
+                        }
+                        // Exactly at the boundary tr E = −1 the formation refuses to build.
+                        Err(FormationError::OutsideDomain { follower, .. }) => vec![follower],
+                        Err(e) => return Err(fail(e.to_string(), total(&draws))),
+                    };
                     for i in failing {
                         let k = i.wrapping_sub(1);
                         let (Some(x), Some(d)) = (states.get_mut(k), draws.get_mut(k)) else {
