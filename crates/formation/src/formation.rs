@@ -295,8 +295,6 @@ struct Agent<T: RealField + Copy> {
     /// The first of this agent's edges in [`Edges`], and their number.
     e0: usize,
     np: usize,
-    /// `d_i0` (zero for the leader).
-    offset: Vector3<T>,
     /// True when the node has children.
     publishes: bool,
     /// True after a parent loss (the remaining edges are in `cold.act_*`).
@@ -306,13 +304,11 @@ struct Agent<T: RealField + Copy> {
     /// Whether `sent` is finite (kept up to date when `publishes`): checked once here
     /// instead of once per child.
     sent_finite: bool,
-    /// What the node published at the current evaluation.
+    /// What the node published at the current evaluation. `sent.offset` is the node's
+    /// `d_i0` (zero for the leader), set once at construction.
     sent: Message<T>,
     /// `ParentTerms` of `sent`, for the children (kept up to date when `publishes`).
     terms: ParentTerms<T>,
-    /// What the plant gets (when the slot order is not the node order; else it goes
-    /// straight into the integrator's input slice).
-    inputs: Inputs<T>,
     /// Records touched at most once per control period and the fault machinery, kept
     /// out of line so that a level of agents (what every evaluation walks) stays dense.
     cold: Box<Cold<T>>,
@@ -323,6 +319,9 @@ struct Agent<T: RealField + Copy> {
 struct Cold<T: RealField + Copy> {
     /// The hover reference of an orphan.
     held: Option<TrackingReference<T>>,
+    /// What the plant gets, when the slot order is not the node order (else it goes
+    /// straight into the integrator's input slice).
+    inputs: Inputs<T>,
     /// What each period's first evaluation recorded, double-buffered: the evaluation
     /// writes `rec[Agents::cur ^ 1]`, which becomes current only once every agent has
     /// succeeded (a failed evaluation leaves the accessors on the last good one).
@@ -476,7 +475,7 @@ impl<T: RealField + Copy> Agent<T> {
                 if record && let Some(r) = self.cold.rec.get_mut(w) {
                     r.vl = vl;
                 }
-                vl.reference(&self.offset)
+                vl.reference(&self.sent.offset)
             }
             Some(held) => {
                 if record {
@@ -499,7 +498,6 @@ impl<T: RealField + Copy> Agent<T> {
             if !sh.state_in_place {
                 sent.state = *measured;
             }
-            sent.offset = self.offset;
             sent.thrust = law.inputs.thrust;
             sent.thrust_dot = law.thrust_dot;
             sent.thrust_ddot = law.thrust_ddot;
@@ -613,7 +611,7 @@ impl<T: RealField + Copy> Agent<T> {
         let rec = self.record(cur);
         let reference = match (rec.held, self.cold.held) {
             (true, Some(held)) => held,
-            _ => rec.vl.reference(&self.offset),
+            _ => rec.vl.reference(&self.sent.offset),
         };
         sh.controller
             .evaluate(&rec.measured, &reference)
@@ -752,7 +750,6 @@ impl<T: RealField + Copy> Agents<T> {
             if !in_place {
                 sent.state = *s0;
             }
-            sent.offset = Vector3::zeros();
             sent.thrust = li.thrust;
             sent.thrust_dot = li.thrust_dot;
             sent.thrust_ddot = li.thrust_ddot;
@@ -833,7 +830,7 @@ impl<T: RealField + Copy> Agents<T> {
         if !self.node_order {
             for ag in self.agents.iter().skip(1) {
                 if let Some(u) = inputs.get_mut(ag.node) {
-                    *u = ag.inputs;
+                    *u = ag.cold.inputs;
                 }
             }
         }
@@ -948,7 +945,7 @@ fn hold_reference<T: RealField + Copy>(
 
 /// Evaluates the followers of one hierarchy level; their parents (in `lower`) are done.
 /// Each follower's inputs go to `out` (aligned with `level`) if given, else to
-/// `Agent::inputs`. In parallel mode the level is split into disjoint chunks; on error
+/// `Cold::inputs`. In parallel mode the level is split into disjoint chunks; on error
 /// the level is re-run sequentially so the error reported is the first in level order,
 /// as without `parallel`.
 #[allow(clippy::too_many_arguments)]
@@ -978,7 +975,7 @@ fn run_level<T: RealField + Copy>(
             None => level
                 .par_iter_mut()
                 .with_min_len(PARALLEL_MIN_CHUNK)
-                .try_for_each(|ag| eval(ag).map(|x| ag.inputs = x))
+                .try_for_each(|ag| eval(ag).map(|x| ag.cold.inputs = x))
                 .is_ok(),
         };
         if ok {
@@ -995,7 +992,7 @@ fn run_level<T: RealField + Copy>(
         }
         None => {
             for ag in level.iter_mut() {
-                ag.inputs = ag.evaluate(sh, edges, lower, states, record, epoch, filled, w)?;
+                ag.cold.inputs = ag.evaluate(sh, edges, lower, states, record, epoch, filled, w)?;
             }
         }
     }
@@ -1221,16 +1218,18 @@ impl<T: RealField + Copy> Formation<T> {
                 node: i,
                 e0,
                 np: p,
-                offset: all_offsets[i],
                 publishes,
                 degraded: false,
                 orphan: false,
                 sent_finite: publishes && blank.is_finite(),
-                sent: blank,
+                sent: Message {
+                    offset: all_offsets[i],
+                    ..blank
+                },
                 terms: ParentTerms::new(&params, &blank),
-                inputs: zero_inputs,
                 cold: Box::new(Cold {
                     held: None,
+                    inputs: zero_inputs,
                     rec: [Record {
                         measured: blank.state,
                         law: LawOutput {
