@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, RealField, Rotation3, Vector3};
 use vtol_dynamics::{Inputs, VehicleParams, VehicleState, all_finite_parts};
-use vtol_so3::{attitude_error, attitude_error_vector, to_f64};
+use vtol_so3::{attitude_error, attitude_error_vector_unchecked, to_f64};
 
 use crate::error::ControlError;
 use crate::gains::Gains;
@@ -15,6 +15,28 @@ use crate::reference::TrackingReference;
 /// dominated by round-off (`tr E` of a rotation by π is `−1` only up to round-off).
 fn domain_margin<T: RealField + Copy>() -> T {
     T::default_epsilon().sqrt()
+}
+
+/// `err`, unless the state or the reference is not finite: then the
+/// [`ControlError::NonFinite`] an up-front check would have given (see `Controller::core`).
+#[cold]
+#[inline(never)]
+fn input_error<T: RealField + Copy>(
+    state: &VehicleState<T>,
+    reference: &TrackingReference<T>,
+    err: ControlError,
+) -> ControlError {
+    if !state.is_finite() {
+        ControlError::NonFinite {
+            what: "vehicle state",
+        }
+    } else if !reference.is_finite() {
+        ControlError::NonFinite {
+            what: "tracking reference",
+        }
+    } else {
+        err
+    }
 }
 
 /// Everything one evaluation computes besides the inputs.
@@ -193,7 +215,8 @@ impl<T: RealField + Copy> Controller<T> {
         let one = T::one();
         let half = nalgebra::convert::<f64, T>(0.5);
         let e = Rotation3::from_matrix_unchecked(core.e);
-        // Cannot fail: `core` passed the same checks (`attitude_error_vector`).
+        // Fails only if a non-rotation attitude with entries near f64::MAX overflows tr E
+        // (then τ can still be finite): `core` checked `1 + tr E > √ε` and τ's finiteness.
         let err = attitude_error(&e)?;
         let v_p = self.gains.k1 * (core.sat_p_root - one) + half * core.e_v.norm_squared();
         let v_r = self.gains.alpha1 * err.psi
@@ -252,22 +275,31 @@ impl<T: RealField + Copy> Controller<T> {
     /// The law itself, shared by [`Controller::evaluate`] and
     /// [`Controller::evaluate_law`]; inlined into both so that `evaluate_law` drops what
     /// only the diagnostics read.
+    ///
+    /// A non-finite state or reference is reported as [`ControlError::NonFinite`] before
+    /// any other error, as if checked first, but the check runs only on the error path:
+    /// every entry of both reaches `f`, `ḟ`, `f̈` or `τ` through arithmetic alone (no entry
+    /// is only compared or only divided by), where NaN stays NaN and ±∞ becomes ±∞ or NaN,
+    /// so a non-finite entry always ends in one of the checks below (`‖F‖` not finite, a
+    /// normalisation refused, or the output check). `tests/law.rs` sets every single entry
+    /// to NaN and ±∞ in turn to confirm it.
     #[inline(always)]
     fn core(
         &self,
         state: &VehicleState<T>,
         reference: &TrackingReference<T>,
     ) -> Result<Core<T>, ControlError> {
-        if !state.is_finite() {
-            return Err(ControlError::NonFinite {
-                what: "vehicle state",
-            });
-        }
-        if !reference.is_finite() {
-            return Err(ControlError::NonFinite {
-                what: "tracking reference",
-            });
-        }
+        self.core_unchecked_inputs(state, reference)
+            .map_err(|err| input_error(state, reference, err))
+    }
+
+    /// [`Controller::core`] without the input checks.
+    #[inline(always)]
+    fn core_unchecked_inputs(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+    ) -> Result<Core<T>, ControlError> {
         let one = T::one();
         let m = self.params.mass();
         let j = *self.params.inertia();
@@ -314,7 +346,9 @@ impl<T: RealField + Copy> Controller<T> {
         // (5)–(7) and the closed-form ω_c, ω̇_c.
         let rc = IntermediateAttitude::new(normalized.unit, &reference.heading_jet(), &a_ff)?;
 
-        // E = R_cᵀ R, e_E (17) (no Ψ: only the diagnostics need it).
+        // E = R_cᵀ R, e_E (17) (no Ψ: only the diagnostics need it). With `1 + tr E > √ε`
+        // `e_E` is finite for a finite E; a non-finite E (from a non-finite or absurdly
+        // large attitude) makes τ non-finite, caught below.
         let e = rc.rotation.matrix().tr_mul(r);
         let trace = e.trace();
         if trace <= domain_margin::<T>() - one {
@@ -322,7 +356,7 @@ impl<T: RealField + Copy> Controller<T> {
                 trace: to_f64(trace),
             });
         }
-        let e_e = attitude_error_vector(&Rotation3::from_matrix_unchecked(e))?;
+        let e_e = attitude_error_vector_unchecked(&e, trace);
         let et_omega_c = e.tr_mul(&rc.omega_c);
         let e_omega = omega - et_omega_c;
         // (16): −α1 e_E − α2 e_ω − (Jω)^∧ω − J ê_ω Eᵀω_c + J Eᵀω̇_c, the two J terms as one

@@ -74,33 +74,52 @@ fn blend_weight<T: RealField + Copy>(q: &ScalarJet<T>, q0: T) -> ScalarJet<T> {
     }
 }
 
+/// The Remark 4 fallback numerator `b3c × h`, `h = b1d + w(q) b1s`, for `q = ‖b3c × b1d‖²
+/// < q0` (`c = b3c × b1d` as a jet). Out of line: a real leader never gets here.
+#[cold]
+#[inline(never)]
+fn fallback_numerator<T: RealField + Copy>(
+    b3c: &Jet3<T>,
+    c: &Jet3<T>,
+    heading: &Jet3<T>,
+    feedforward: &Jet3<T>,
+    q0: T,
+) -> Result<Jet3<T>, ControlError> {
+    let q = c.dot_product(c);
+    let secondary = feedforward
+        .cross(heading)
+        .normalize(min_norm::<T>())
+        .ok_or(ControlError::HeadingSingular {
+            cross_norm: to_f64(q.value.sqrt()),
+        })?;
+    let h = *heading + secondary.unit.scale(&blend_weight(&q, q0));
+    Ok(b3c.cross(&h))
+}
+
 impl<T: RealField + Copy> IntermediateAttitude<T> {
     /// Builds `R_c` from `b3c` (a unit jet, (5)), the heading `b1d` and the feed-forward
     /// `a_ff` (only used for the fallback direction).
+    ///
+    /// `ω̇_c`'s third entry is computed as `−(ḃ1cᵀḃ2c + b1cᵀb̈2c)`, equal to
+    /// `ḃ2cᵀḃ1c + b2cᵀb̈1c` (differentiate `b1cᵀb2c ≡ 0` twice), so that `b̈1c` is needed only
+    /// for the public field: inlined into the controller, it is not computed at all.
+    #[inline(always)]
     pub fn new(
         b3c: Jet3<T>,
         heading: &Jet3<T>,
         feedforward: &Jet3<T>,
     ) -> Result<Self, ControlError> {
-        let tiny = min_norm::<T>();
         let c = b3c.cross(heading);
-        let q = c.dot_product(&c);
         let s0 = nalgebra::convert::<f64, T>(HEADING_FALLBACK_THRESHOLD);
         let q0 = s0 * s0;
-        let heading_fallback = q.value < q0;
+        let heading_fallback = c.value.norm_squared() < q0;
         let numerator = if heading_fallback {
-            let secondary = feedforward.cross(heading).normalize(tiny).ok_or(
-                ControlError::HeadingSingular {
-                    cross_norm: to_f64(q.value.sqrt()),
-                },
-            )?;
-            let h = *heading + secondary.unit.scale(&blend_weight(&q, q0));
-            b3c.cross(&h)
+            fallback_numerator(&b3c, &c, heading, feedforward, q0)?
         } else {
             c
         };
         let b2c = numerator
-            .normalize(tiny)
+            .normalize(min_norm::<T>())
             .ok_or(ControlError::HeadingSingular {
                 cross_norm: to_f64(numerator.value.norm()),
             })?
@@ -114,7 +133,7 @@ impl<T: RealField + Copy> IntermediateAttitude<T> {
         let omega_c_dot = Vector3::new(
             b3c.dot.dot(&b2c.dot) + b3c.value.dot(&b2c.ddot),
             b1c.dot.dot(&b3c.dot) + b1c.value.dot(&b3c.ddot),
-            b2c.dot.dot(&b1c.dot) + b2c.value.dot(&b1c.ddot),
+            -(b1c.dot.dot(&b2c.dot) + b1c.value.dot(&b2c.ddot)),
         );
         let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
             b1c.value, b2c.value, b3c.value,

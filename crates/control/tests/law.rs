@@ -49,7 +49,8 @@ fn agree(
     Ok(())
 }
 
-/// The 18 state and 24 reference scalars, for injecting special values.
+/// The 9 state scalars besides the attitude and the 24 reference scalars, for injecting
+/// special values.
 fn scalars<'a>(
     s: &'a mut VehicleState<f64>,
     r: &'a mut TrackingReference<f64>,
@@ -114,7 +115,7 @@ proptest! {
         pos in vec3(2.0), vel in vec3(2.0),
         ff in vec3(12.0), ffd in vec3(5.0), ffdd in vec3(5.0),
         heading in vec3(1.0), hd in vec3(2.0), hdd in vec3(2.0),
-        picks in prop::collection::vec((0usize..42, any::<u8>()), 0..4),
+        picks in prop::collection::vec((0usize..33, any::<u8>()), 0..4),
         attitude_scale in prop_oneof![Just(1.0), Just(-1.0), Just(1e200), Just(f64::NAN)],
     ) {
         let mut s = follower;
@@ -126,7 +127,7 @@ proptest! {
         {
             let mut xs = scalars(&mut s, &mut r);
             for (k, which) in picks {
-                // k indexes the 42 state and reference scalars; the 9 attitude entries are
+                // k indexes those 33 scalars; the 9 attitude entries are
                 // set through `attitude_scale`.
                 let n = xs.len();
                 *xs[k % n] = special(which);
@@ -190,4 +191,94 @@ fn agree_on_every_error_path() {
     let mut s = rest;
     s.velocity.x = 1e200;
     check(&s, &hover, "NonFinite");
+}
+
+/// The input checks run only on the error path (see `Controller::core`): every one of the
+/// 42 scalars of the state (attitude entries included) and the reference, set alone to NaN,
+/// +∞ or −∞, must still give `NonFinite` naming the right one, from both entry points, at
+/// ordinary states and references of the three kinds the law meets (a leader reference, a
+/// set point, a reference in the Remark 4 blending zone).
+#[test]
+fn every_non_finite_entry_is_reported() {
+    let c = controller();
+    let p = params();
+    let leader = VehicleState {
+        position: Vector3::new(1.0, -2.0, -10.0),
+        velocity: Vector3::new(0.45, 0.55, 0.5),
+        attitude: vtol_so3::from_euler(0.1, -0.2, 1.0),
+        angular_velocity: Vector3::new(0.01, -0.02, 0.03),
+    };
+    let inputs = LeaderInputs {
+        thrust: 43.3,
+        thrust_dot: 0.3,
+        thrust_ddot: -0.1,
+        torque: Vector3::new(1e-3, -2e-3, 1e-4),
+    };
+    let follower = VehicleState {
+        position: Vector3::new(5.0, 3.0, -4.0),
+        velocity: Vector3::new(-1.0, 0.5, 0.2),
+        attitude: vtol_so3::from_euler(0.3, -0.2, 0.5),
+        angular_velocity: Vector3::new(0.1, 0.2, -0.3),
+    };
+    let hover = TrackingReference::set_point(&p, Vector3::zeros(), Rotation3::identity()).unwrap();
+    let rest = VehicleState::at_rest(Vector3::new(2.0, 0.0, 0.0), Rotation3::identity());
+    let mut blending = hover;
+    blending.heading = (c
+        .virtual_control(&rest.position, &rest.velocity, &hover)
+        .normalize()
+        + Vector3::new(0.03, 0.02, 0.0))
+    .normalize();
+    blending.heading_dot = Vector3::new(0.1, -0.2, 0.05);
+    blending.heading_ddot = Vector3::new(-0.1, 0.3, 0.2);
+    let cases = [
+        (
+            follower,
+            TrackingReference::from_leader(&p, &leader, &inputs),
+        ),
+        (
+            VehicleState::at_rest(
+                Vector3::new(1.0, 2.0, 3.0),
+                vtol_so3::from_euler(0.2, 0.1, 0.0),
+            ),
+            hover,
+        ),
+        (rest, blending),
+    ];
+    assert!(
+        c.evaluate_law(&cases[2].0, &cases[2].1)
+            .unwrap()
+            .heading_fallback
+    );
+    for (s0, r0) in cases {
+        assert!(c.evaluate_law(&s0, &r0).is_ok());
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..42 {
+                let (mut s, mut r) = (s0, r0);
+                let what = if k < 9 {
+                    let mut m = *s.attitude.matrix();
+                    m[k] = bad;
+                    s.attitude = Rotation3::from_matrix_unchecked(m);
+                    "vehicle state"
+                } else {
+                    let mut xs = scalars(&mut s, &mut r);
+                    *xs[k - 9] = bad;
+                    if k - 9 < 9 {
+                        "vehicle state"
+                    } else {
+                        "tracking reference"
+                    }
+                };
+                for result in [
+                    c.evaluate(&s, &r).map(|_| ()),
+                    c.evaluate_law(&s, &r).map(|_| ()),
+                ] {
+                    assert_eq!(
+                        result,
+                        Err(ControlError::NonFinite { what }),
+                        "entry {k} = {bad}"
+                    );
+                }
+            }
+        }
+    }
 }

@@ -35,7 +35,7 @@ fn checked_vector<T: RealField + Copy>(m: &Matrix3<T>) -> Result<(Vector3<T>, T,
             trace: to_f64(trace),
         });
     }
-    let vector = vee_antisymmetric(m) / (c::<T>(2.0) * one_plus);
+    let vector = attitude_error_vector_unchecked(m, trace);
     if !all_finite(&vector) {
         return Err(So3Error::OutsideDomain {
             trace: to_f64(trace),
@@ -66,4 +66,16 @@ pub fn attitude_error_vector<T: RealField + Copy>(
     e: &Rotation3<T>,
 ) -> Result<Vector3<T>, So3Error> {
     checked_vector(e.matrix()).map(|(vector, _, _)| vector)
+}
+
+/// `e_E = (E − Eᵀ)^∨ / (2 (1 + tr E))` (17) from the matrix `E` and its trace, without any
+/// check: for callers that have already kept `tr E` away from `−1` (such as a controller
+/// with its own margin on D) and check what they compute from `e_E` for finiteness. The
+/// checked forms above are built on it, so the values agree bit for bit.
+#[inline]
+pub fn attitude_error_vector_unchecked<T: RealField + Copy>(
+    e: &Matrix3<T>,
+    trace: T,
+) -> Vector3<T> {
+    vee_antisymmetric(e) / (c::<T>(2.0) * (T::one() + trace))
 }

@@ -49,7 +49,9 @@ mod jacobian;
 mod projection;
 mod scalar;
 
-pub use attitude_error::{AttitudeError, attitude_error, attitude_error_vector};
+pub use attitude_error::{
+    AttitudeError, attitude_error, attitude_error_vector, attitude_error_vector_unchecked,
+};
 pub use error::So3Error;
 pub use euler::{from_euler, is_gimbal_lock, to_euler};
 pub use exp_log::{angle, exp, log};
