@@ -340,11 +340,18 @@ impl<T: RealField + Copy> Controller<T> {
         let f_ddot = sat_p.jet(&e_p, &e_v, &e_v_dot).ddot * k1
             + sat_v.jet(&e_v, &e_v_dot, &e_v_ddot).ddot * k2
             + a_ff.ddot;
-        let normalized =
-            Jet3::new(f_vec, f_dot, f_ddot).normalized_with(f_norm, b3c_value, f_norm_dot);
+        let f_jet = Jet3::new(f_vec, f_dot, f_ddot);
+        let normalized = f_jet.normalized_with(f_norm, b3c_value, f_norm_dot);
 
         // (5)–(7) and the closed-form ω_c, ω̇_c.
-        let rc = IntermediateAttitude::new(normalized.unit, &reference.heading_jet(), &a_ff)?;
+        let rc = IntermediateAttitude::from_axis(
+            &f_jet,
+            f_norm,
+            b3c_value,
+            f_norm_dot,
+            &reference.heading_jet(),
+            &a_ff,
+        )?;
 
         // E = R_cᵀ R, e_E (17) (no Ψ: only the diagnostics need it). With `1 + tr E > √ε`
         // `e_E` is finite for a finite E; a non-finite E (from a non-finite or absurdly

@@ -6,6 +6,21 @@
 //! `ω̇_c = [ḃ3cᵀḃ2c + b3cᵀb̈2c, ḃ1cᵀḃ3c + b1cᵀb̈3c, ḃ2cᵀḃ1c + b2cᵀb̈1c]`, equal to the
 //! paper's `(R_cᵀ Ṙ_c)^∨` and `(−ω̂_c R_cᵀ Ṙ_c + R_cᵀ R̈_c)^∨` (after (7)).
 //!
+//! # Evaluation
+//! These are evaluated from dot products, without differentiating unit vectors. With
+//! `ḃ_i = R_c ω̂_c e_i` (`ḃ1c = ω_z b2c − ω_y b3c`, `ḃ2c = −ω_z b1c + ω_x b3c`,
+//! `ḃ3c = ω_y b1c − ω_x b2c`) and, for `b3c = x/r` (`x = F` in the controller, (5);
+//! `r = ‖x‖`, `ṙ = b3cᵀẋ`), `ḃ3c = (ẋ − ṙ b3c)/r`, `b̈3c = (ẍ − r̈ b3c − 2ṙ ḃ3c)/r`:
+//! `ω_x = −b2cᵀẋ/r`, `ω_y = b1cᵀẋ/r`, `ω̇_x = ω_yω_z − (b2cᵀẍ + 2ṙω_x)/r`,
+//! `ω̇_y = (b1cᵀẍ − 2ṙω_y)/r − ω_xω_z`. The heading `h` (`b1d` in (6), the blended heading
+//! in the fallback) enters only through `b2c ∝ b3c × h ⊥ h`: differentiating `b2cᵀh ≡ 0`
+//! once and twice, with `h1 = b1cᵀh = ‖b3c × h‖ > 0` and `h3 = b3cᵀh`,
+//! `ω_z = (b2cᵀḣ + ω_x h3)/h1` and
+//! `ω̇_z = ω_xω_y + ((ω̇_x + ω_yω_z) h3 + 2(ω_x b3cᵀḣ − ω_z b1cᵀḣ) + b2cᵀḧ)/h1`. These are
+//! the entries above rewritten with the frame relations, not an approximation (the
+//! finite-difference tests check them against `R_c` itself). The jets of the columns are
+//! then `ḃ_i = R_c (ω_c × e_i)`, `b̈_i = R_c (ω_c × (ω_c × e_i) + ω̇_c × e_i)`.
+//!
 //! # Remark 4 fallback
 //! (6) is singular when `b1d ∥ b3c`. Let `q = ‖b3c × b1d‖²` and `q0 = s0²` with
 //! `s0 =` [`HEADING_FALLBACK_THRESHOLD`]. For `q ≥ q0`, (6) is used as printed. For `q < q0`
@@ -74,75 +89,112 @@ fn blend_weight<T: RealField + Copy>(q: &ScalarJet<T>, q0: T) -> ScalarJet<T> {
     }
 }
 
-/// The Remark 4 fallback numerator `b3c × h`, `h = b1d + w(q) b1s`, for `q = ‖b3c × b1d‖²
-/// < q0` (`c = b3c × b1d` as a jet). Out of line: a real leader never gets here.
+/// The Remark 4 blended heading `h = b1d + w(q) b1s` (as a jet) for
+/// `q = ‖b3c × b1d‖² < q0`, `b3c = x/r`, `ṙ = b3cᵀẋ`. Out of line: a real leader never
+/// gets here.
 #[cold]
 #[inline(never)]
-fn fallback_numerator<T: RealField + Copy>(
-    b3c: &Jet3<T>,
-    c: &Jet3<T>,
+fn fallback_heading<T: RealField + Copy>(
+    axis: &Jet3<T>,
+    r: T,
+    b3c: Vector3<T>,
+    r_dot: T,
     heading: &Jet3<T>,
     feedforward: &Jet3<T>,
     q0: T,
 ) -> Result<Jet3<T>, ControlError> {
-    let q = c.dot_product(c);
+    let c = axis.normalized_with(r, b3c, r_dot).unit.cross(heading);
+    let q = c.dot_product(&c);
     let secondary = feedforward
         .cross(heading)
         .normalize(min_norm::<T>())
         .ok_or(ControlError::HeadingSingular {
             cross_norm: to_f64(q.value.sqrt()),
         })?;
-    let h = *heading + secondary.unit.scale(&blend_weight(&q, q0));
-    Ok(b3c.cross(&h))
+    Ok(*heading + secondary.unit.scale(&blend_weight(&q, q0)))
 }
 
 impl<T: RealField + Copy> IntermediateAttitude<T> {
     /// Builds `R_c` from `b3c` (a unit jet, (5)), the heading `b1d` and the feed-forward
-    /// `a_ff` (only used for the fallback direction).
-    ///
-    /// `ω̇_c`'s third entry is computed as `−(ḃ1cᵀḃ2c + b1cᵀb̈2c)`, equal to
-    /// `ḃ2cᵀḃ1c + b2cᵀb̈1c` (differentiate `b1cᵀb2c ≡ 0` twice), so that `b̈1c` is needed only
-    /// for the public field: inlined into the controller, it is not computed at all.
-    #[inline(always)]
+    /// `a_ff` (only used for the fallback direction): [`IntermediateAttitude::from_axis`]
+    /// with `x = b3c`, `‖x‖ = 1`, `ṙ = 0`.
     pub fn new(
         b3c: Jet3<T>,
         heading: &Jet3<T>,
         feedforward: &Jet3<T>,
     ) -> Result<Self, ControlError> {
-        let c = b3c.cross(heading);
+        Self::from_axis(&b3c, T::one(), b3c.value, T::zero(), heading, feedforward)
+    }
+
+    /// Builds `R_c` from the jet of a vector `x` along the thrust axis, `b3c = x/‖x‖` (5),
+    /// given `r = ‖x‖ > 0`, `b3c = x/r` and `ṙ = b3cᵀẋ` (the controller passes `x = F`
+    /// (11), whose norm and rate it has already computed), the heading `b1d` and the
+    /// feed-forward `a_ff` (only used for the fallback direction). See the
+    /// [module documentation](self) for the formulas.
+    ///
+    /// [`ControlError::HeadingSingular`] when `‖b3c × h‖ ≤ √ε` for the heading `h` used
+    /// (`b1d`, or the Remark 4 blend; also when the fallback's `a_ff × b1d` vanishes).
+    #[inline(always)]
+    pub fn from_axis(
+        axis: &Jet3<T>,
+        r: T,
+        b3c: Vector3<T>,
+        r_dot: T,
+        heading: &Jet3<T>,
+        feedforward: &Jet3<T>,
+    ) -> Result<Self, ControlError> {
+        let two = T::one() + T::one();
         let s0 = nalgebra::convert::<f64, T>(HEADING_FALLBACK_THRESHOLD);
         let q0 = s0 * s0;
-        let heading_fallback = c.value.norm_squared() < q0;
-        let numerator = if heading_fallback {
-            fallback_numerator(&b3c, &c, heading, feedforward, q0)?
+        // y = x × b1d = r (b3c × b1d): q = ‖b3c × b1d‖² = ‖y‖²/r².
+        let y = axis.value.cross(&heading.value);
+        let heading_fallback = y.norm_squared() < q0 * r * r;
+        let (h, y) = if heading_fallback {
+            let h = fallback_heading(axis, r, b3c, r_dot, heading, feedforward, q0)?;
+            (h, axis.value.cross(&h.value))
         } else {
-            c
+            (*heading, y)
         };
-        let b2c = numerator
-            .normalize(min_norm::<T>())
-            .ok_or(ControlError::HeadingSingular {
-                cross_norm: to_f64(numerator.value.norm()),
-            })?
-            .unit;
+        // (6): b2c = y/‖y‖, refused when ‖b3c × h‖ = ‖y‖/r ≤ √ε.
+        let r_y = y.norm();
+        if !(r_y.is_finite() && r_y > min_norm::<T>() * r && r_y > T::zero()) {
+            return Err(ControlError::HeadingSingular {
+                cross_norm: to_f64(r_y / r),
+            });
+        }
+        let b2c = y * (T::one() / r_y);
         let b1c = b2c.cross(&b3c);
-        let omega_c = Vector3::new(
-            b3c.value.dot(&b2c.dot),
-            b1c.value.dot(&b3c.dot),
-            b2c.value.dot(&b1c.dot),
-        );
-        let omega_c_dot = Vector3::new(
-            b3c.dot.dot(&b2c.dot) + b3c.value.dot(&b2c.ddot),
-            b1c.dot.dot(&b3c.dot) + b1c.value.dot(&b3c.ddot),
-            -(b1c.dot.dot(&b2c.dot) + b1c.value.dot(&b2c.ddot)),
-        );
-        let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
-            b1c.value, b2c.value, b3c.value,
-        ]));
+        let inv_r = T::one() / r;
+        // h1 = b1cᵀh = ‖b3c × h‖ = ‖y‖/r.
+        let inv_h1 = r / r_y;
+        let h3 = b3c.dot(&h.value);
+        let wx = -b2c.dot(&axis.dot) * inv_r;
+        let wy = b1c.dot(&axis.dot) * inv_r;
+        let wz = (b2c.dot(&h.dot) + wx * h3) * inv_h1;
+        let wx_dot = wy * wz - (b2c.dot(&axis.ddot) + two * r_dot * wx) * inv_r;
+        let wy_dot = (b1c.dot(&axis.ddot) - two * r_dot * wy) * inv_r - wx * wz;
+        let wz_dot = wx * wy
+            + ((wx_dot + wy * wz) * h3
+                + two * (wx * b3c.dot(&h.dot) - wz * b1c.dot(&h.dot))
+                + b2c.dot(&h.ddot))
+                * inv_h1;
+        let omega_c = Vector3::new(wx, wy, wz);
+        let omega_c_dot = Vector3::new(wx_dot, wy_dot, wz_dot);
+        let rotation = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[b1c, b2c, b3c]));
+        // The columns' jets (public fields; not needed above).
+        let column = |e: Vector3<T>| {
+            let w_e = omega_c.cross(&e);
+            Jet3::new(
+                rotation * e,
+                rotation * w_e,
+                rotation * (omega_c.cross(&w_e) + omega_c_dot.cross(&e)),
+            )
+        };
         Ok(Self {
             rotation,
-            b1c,
-            b2c,
-            b3c,
+            b1c: column(Vector3::x()),
+            b2c: column(Vector3::y()),
+            b3c: column(Vector3::z()),
             omega_c,
             omega_c_dot,
             heading_fallback,
