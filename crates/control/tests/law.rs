@@ -282,3 +282,52 @@ fn every_non_finite_entry_is_reported() {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// `τ` is (16) as printed, `−α1 e_E − α2 e_ω − (Jω)^∧ω − J ê_ω Eᵀω_c + J Eᵀω̇_c`
+    /// (hat of `e_ω`, erratum 2), recomputed here from the diagnostics, for the paper's
+    /// diagonal `J` (the law's 3-product path) and for full symmetric positive definite
+    /// `J` (the general path); `evaluate_law` gives the same τ. The law groups the terms
+    /// differently (`J(Eᵀω̇_c − ω × Eᵀω_c)`), so agreement is to round-off: terms are
+    /// O(1e2) at most here, 1e-12 relative to the largest leaves a factor ~50 over ε·terms.
+    #[test]
+    fn torque_is_eq16_for_diagonal_and_full_inertia(
+        leader in state(50.0, 5.0, 1.0),
+        follower in state(50.0, 10.0, 3.0),
+        off in vec3(0.01),
+        full in any::<bool>(),
+    ) {
+        let p0 = params();
+        let j0 = *p0.inertia();
+        let j = if full {
+            // Off-diagonal entries up to 0.01 kg·m² against diagonal ≥ 0.08: still SPD.
+            j0 + Matrix3::new(0.0, off.x, off.y, off.x, 0.0, off.z, off.y, off.z, 0.0)
+        } else {
+            j0
+        };
+        let p = vtol_dynamics::VehicleParams::new(p0.mass(), j, p0.gravity()).unwrap();
+        let c = Controller::new(p, vtol_control::Gains::paper(), 43.3).unwrap();
+        let inputs = LeaderInputs { thrust: 43.3, thrust_dot: 0.2, thrust_ddot: -0.1, torque: off };
+        let r = TrackingReference::from_leader(&p, &leader, &inputs);
+        let Ok(out) = c.evaluate(&follower, &r) else { return Ok(()) };
+        let d = out.diagnostics;
+        let (a1, a2) = (c.gains().alpha1, c.gains().alpha2);
+        let w = follower.angular_velocity;
+        let e = d.attitude_error.matrix();
+        let et_wc = e.transpose() * d.omega_c;
+        let terms = [
+            -d.e_e * a1,
+            -d.e_omega * a2,
+            -(j * w).cross(&w),
+            -(j * d.e_omega.cross(&et_wc)),
+            j * (e.transpose() * d.omega_c_dot),
+        ];
+        let tau16: Vector3<f64> = terms.iter().sum();
+        let scale = terms.iter().map(|t| t.amax()).fold(1.0, f64::max);
+        prop_assert!((out.inputs.torque - tau16).amax() <= 1e-12 * scale,
+            "τ = {:?}, (16) = {tau16:?}", out.inputs.torque);
+        prop_assert_eq!(c.evaluate_law(&follower, &r).unwrap().inputs.torque, out.inputs.torque);
+    }
+}
