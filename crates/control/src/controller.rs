@@ -211,7 +211,7 @@ impl<T: RealField + Copy> Controller<T> {
     ) -> (Vector3<T>, Saturation<T>, Saturation<T>) {
         let sat_p = Saturation::new(e_p);
         let sat_v = Saturation::new(e_v);
-        let f = (e_p * sat_p.u) * self.gains.k1 + (e_v * sat_v.u) * self.gains.k2 + a_ff;
+        let f = e_p * (self.gains.k1 * sat_p.u) + e_v * (self.gains.k2 * sat_v.u) + a_ff;
         (f, sat_p, sat_v)
     }
 
@@ -342,18 +342,31 @@ impl<T: RealField + Copy> Controller<T> {
         let thrust = m * f_norm;
         // ė_v = a_ff − (f/m) R e3 along (1a), (2a).
         let e_v_dot = a_ff.value - b3 * f_norm;
-        // Ḟ needs only ė_p = e_v and ė_v; then ḟ = m b3cᵀḞ gives ë_v. σ and σ̇ of e_p and
-        // e_v are computed once (`Saturation`), σ̈ once ë_v is known.
+        // Ḟ needs only ė_p = e_v and ė_v; then ḟ = m b3cᵀḞ gives ë_v. With σ(x) = u x and
+        // the jets (u, u̇, ü) of e_p's and e_v's factors (`Saturation`, u and u̇ before ë_v
+        // is known), F's rates collected per vector (e_v and ė_v occur in both σ terms):
+        // Ḟ = k1 u̇_p e_p + (k1 u_p + k2 u̇_v) e_v + k2 u_v ė_v + ȧ_ff,
+        // F̈ = k1 ü_p e_p + (2 k1 u̇_p + k2 ü_v) e_v + (k1 u_p + 2 k2 u̇_v) ė_v + k2 u_v ë_v
+        //     + ä_ff.
+        let two = one + one;
         let sat_p = sat_p.with_rate(&e_p, &e_v);
         let sat_v = sat_v.with_rate(&e_v, &e_v_dot);
-        let f_dot = sat_p.rate(&e_p, &e_v) * k1 + sat_v.rate(&e_v, &e_v_dot) * k2 + a_ff.dot;
+        let (k1u_p, k2u_v) = (k1 * sat_p.u, k2 * sat_v.u);
+        let f_dot = e_p * (k1 * sat_p.u_dot)
+            + e_v * (k1u_p + k2 * sat_v.u_dot)
+            + e_v_dot * k2u_v
+            + a_ff.dot;
         let b3c_value = f_vec * (one / f_norm);
         let f_norm_dot = b3c_value.dot(&f_dot);
         // R (ω × e3) with ω × e3 = (ω_y, −ω_x, 0): ω_y R e1 − ω_x R e2.
         let r_w_e3 = r.column(0) * omega.y - r.column(1) * omega.x;
         let e_v_ddot = a_ff.dot - b3 * f_norm_dot - r_w_e3 * f_norm;
-        let f_ddot = sat_p.jet(&e_p, &e_v, &e_v_dot).ddot * k1
-            + sat_v.jet(&e_v, &e_v_dot, &e_v_ddot).ddot * k2
+        let u_p = sat_p.u_jet(&e_p, &e_v, &e_v_dot);
+        let u_v = sat_v.u_jet(&e_v, &e_v_dot, &e_v_ddot);
+        let f_ddot = e_p * (k1 * u_p.ddot)
+            + e_v * (two * k1 * u_p.dot + k2 * u_v.ddot)
+            + e_v_dot * (k1u_p + two * k2 * u_v.dot)
+            + e_v_ddot * k2u_v
             + a_ff.ddot;
         let f_jet = Jet3::new(f_vec, f_dot, f_ddot);
         let normalized = f_jet.normalized_with(f_norm, b3c_value, f_norm_dot);

@@ -155,7 +155,7 @@ pub(crate) struct Saturation<T: RealField + Copy> {
     /// `xᵀẋ`.
     xd: T,
     /// `u̇ = −(xᵀẋ) u³`.
-    u_dot: T,
+    pub(crate) u_dot: T,
 }
 
 impl<T: RealField + Copy> Saturation<T> {
@@ -185,26 +185,31 @@ impl<T: RealField + Copy> Saturation<T> {
         }
     }
 
-    /// `σ̇ = u̇ x + u ẋ` (needs [`Saturation::with_rate`]).
-    #[inline]
-    pub(crate) fn rate(&self, x: &Vector3<T>, x_dot: &Vector3<T>) -> Vector3<T> {
-        x * self.u_dot + x_dot * self.u
-    }
-
-    /// The full jet `(σ, σ̇, σ̈)` with `ü = −(ẋᵀẋ + xᵀẍ) u³ + 3 (xᵀẋ)² u⁵` (needs
+    /// `(u, u̇, ü)` with `ü = −(ẋᵀẋ + xᵀẍ) u³ + 3 (xᵀẋ)² u⁵` (needs
     /// [`Saturation::with_rate`]).
     #[inline]
-    pub(crate) fn jet(&self, x: &Vector3<T>, x_dot: &Vector3<T>, x_ddot: &Vector3<T>) -> Jet3<T> {
+    pub(crate) fn u_jet(
+        &self,
+        x: &Vector3<T>,
+        x_dot: &Vector3<T>,
+        x_ddot: &Vector3<T>,
+    ) -> ScalarJet<T> {
         let one = T::one();
         let three = one + one + one;
         let u = self.u;
         let u_ddot = -(x_dot.norm_squared() + x.dot(x_ddot)) * self.u3
             + three * self.xd * self.xd * self.u3 * u * u;
-        Jet3::new(*x, *x_dot, *x_ddot).scale(&ScalarJet {
+        ScalarJet {
             value: u,
             dot: self.u_dot,
             ddot: u_ddot,
-        })
+        }
+    }
+
+    /// The full jet `(σ, σ̇, σ̈)` (needs [`Saturation::with_rate`]).
+    #[inline]
+    pub(crate) fn jet(&self, x: &Vector3<T>, x_dot: &Vector3<T>, x_ddot: &Vector3<T>) -> Jet3<T> {
+        Jet3::new(*x, *x_dot, *x_ddot).scale(&self.u_jet(x, x_dot, x_ddot))
     }
 }
 
