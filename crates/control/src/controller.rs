@@ -182,7 +182,10 @@ impl<T: RealField + Copy> Controller<T> {
     fn inertia_mul(&self, v: &Vector3<T>) -> Vector3<T> {
         match &self.inertia_diagonal {
             Some(d) => v.component_mul(d),
-            None => self.params.inertia() * v,
+            None => {
+                let j = self.params.inertia();
+                j.column(0) * v.x + j.column(1) * v.y + j.column(2) * v.z
+            }
         }
     }
 

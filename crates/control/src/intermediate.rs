@@ -95,23 +95,24 @@ fn blend_weight<T: RealField + Copy>(q: &ScalarJet<T>, q0: T) -> ScalarJet<T> {
 #[cold]
 #[inline(never)]
 fn fallback_heading<T: RealField + Copy>(
-    axis: &Jet3<T>,
+    axis: Jet3<T>,
     r: T,
     b3c: Vector3<T>,
     r_dot: T,
-    heading: &Jet3<T>,
-    feedforward: &Jet3<T>,
+    heading: Jet3<T>,
+    feedforward: Jet3<T>,
     q0: T,
 ) -> Result<Jet3<T>, ControlError> {
-    let c = axis.normalized_with(r, b3c, r_dot).unit.cross(heading);
+    // By value: copies are made on this cold path only, not on the caller's hot path.
+    let c = axis.normalized_with(r, b3c, r_dot).unit.cross(&heading);
     let q = c.dot_product(&c);
     let secondary = feedforward
-        .cross(heading)
+        .cross(&heading)
         .normalize(min_norm::<T>())
         .ok_or(ControlError::HeadingSingular {
             cross_norm: to_f64(q.value.sqrt()),
         })?;
-    Ok(*heading + secondary.unit.scale(&blend_weight(&q, q0)))
+    Ok(heading + secondary.unit.scale(&blend_weight(&q, q0)))
 }
 
 impl<T: RealField + Copy> IntermediateAttitude<T> {
@@ -150,7 +151,7 @@ impl<T: RealField + Copy> IntermediateAttitude<T> {
         let y = axis.value.cross(&heading.value);
         let heading_fallback = y.norm_squared() < q0 * r * r;
         let (h, y) = if heading_fallback {
-            let h = fallback_heading(axis, r, b3c, r_dot, heading, feedforward, q0)?;
+            let h = fallback_heading(*axis, r, b3c, r_dot, *heading, *feedforward, q0)?;
             (h, axis.value.cross(&h.value))
         } else {
             (*heading, y)
