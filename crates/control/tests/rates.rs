@@ -12,11 +12,13 @@ use vtol_dynamics::VehicleState;
 /// error, which the fast rates of `ω_c` in transients and in the blending zone (where
 /// `ω_c ~ 1/‖b3c × b1d‖`) make large (measured: up to 3e-5 relative at h = 1e-4). Richardson
 /// extrapolation of the steps h and 2h, `(4 D_h − D_2h)/3`, cancels the `h²` term, leaving
-/// `O(h⁴)`; round-off is `~ε‖ω_c‖/h ≈ 1e-11` relative. Worst measured error over the
-/// cases of several runs: 6e-8 (typically 1e-10), hence the tolerance 1e-6.
+/// `O(h⁴)`; round-off is `~ε‖ω_c‖/h ≈ 1e-10` relative. Worst `ω̇_c` error measured over
+/// 3000 cases of both properties: 6.4e-6 at h = 1e-4 (rare fast transients; two such cases
+/// are kept in `rates.proptest-regressions`), 3.6e-7 at 5e-5, 1.5e-8 at 2.5e-5 (the `h⁴`
+/// scaling), hence h = 2.5e-5 and the tolerance 1e-6.
 /// Mutation check: dropping `(f/m) R ω̂ e3` from `ë_v` in the law makes both property tests
 /// fail with `ω̇_c` errors ≥ 5e-5 even on the shrunk minimal cases.
-const H: f64 = 1e-4;
+const H: f64 = 2.5e-5;
 
 /// Max relative errors (scaled by `1 + ‖·‖` of the analytic value) over the samples of one
 /// run of `ω_c` against the extrapolated central differences of
