@@ -163,11 +163,12 @@ impl<T: RealField + Copy> IntermediateAttitude<T> {
                 cross_norm: to_f64(r_y / r),
             });
         }
-        let b2c = y * (T::one() / r_y);
+        let inv_r_y = T::one() / r_y;
+        let b2c = y * inv_r_y;
         let b1c = b2c.cross(&b3c);
         let inv_r = T::one() / r;
         // h1 = b1cᵀh = ‖b3c × h‖ = ‖y‖/r.
-        let inv_h1 = r / r_y;
+        let inv_h1 = r * inv_r_y;
         let h3 = b3c.dot(&h.value);
         let wx = -b2c.dot(&axis.dot) * inv_r;
         let wy = b1c.dot(&axis.dot) * inv_r;
