@@ -297,11 +297,11 @@ impl<T: RealField + Copy> Controller<T> {
     ///
     /// A non-finite state or reference is reported as [`ControlError::NonFinite`] before
     /// any other error, as if checked first, but the check runs only on the error path:
-    /// every entry of both reaches `f`, `ḟ`, `f̈` or `τ` through arithmetic alone (no entry
-    /// is only compared or only divided by), where NaN stays NaN and ±∞ becomes ±∞ or NaN,
-    /// so a non-finite entry always ends in one of the checks below (`‖F‖` not finite, a
+    /// every entry of both reaches `f`, `ḟ`, `f̈` or `τ` through products and sums (not only
+    /// through a comparison or a divisor), where NaN stays NaN and ±∞ becomes ±∞ or NaN, so
+    /// a non-finite entry always ends in one of the checks below (`‖F‖` not finite, a
     /// normalisation refused, or the output check). `tests/law.rs` sets every single entry
-    /// to NaN and ±∞ in turn to confirm it.
+    /// to NaN and ±∞ in turn, at three operating points, to confirm it.
     #[inline(always)]
     fn core(
         &self,

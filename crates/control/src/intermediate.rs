@@ -133,6 +133,7 @@ impl<T: RealField + Copy> IntermediateAttitude<T> {
     /// feed-forward `a_ff` (only used for the fallback direction). See the
     /// [module documentation](self) for the formulas.
     ///
+    /// [`ControlError::VanishingVirtualControl`] unless `r` is finite and `> 0`;
     /// [`ControlError::HeadingSingular`] when `‖b3c × h‖ ≤ √ε` for the heading `h` used
     /// (`b1d`, or the Remark 4 blend; also when the fallback's `a_ff × b1d` vanishes).
     #[inline(always)]
@@ -144,6 +145,9 @@ impl<T: RealField + Copy> IntermediateAttitude<T> {
         heading: &Jet3<T>,
         feedforward: &Jet3<T>,
     ) -> Result<Self, ControlError> {
+        if !(r > T::zero() && r.is_finite()) {
+            return Err(ControlError::VanishingVirtualControl { norm: to_f64(r) });
+        }
         let two = T::one() + T::one();
         let s0 = nalgebra::convert::<f64, T>(HEADING_FALLBACK_THRESHOLD);
         let q0 = s0 * s0;

@@ -4,6 +4,10 @@
 //! the torque (16) makes `R` track `R_c`. `ω_c`, `ω̇_c` are computed in closed form (no
 //! finite differences), so one evaluation needs no torque and has no algebraic loop.
 //!
+//! [`Controller::evaluate_law`] gives what a vehicle flies and publishes (`f`, `τ`, `ḟ`,
+//! `f̈`): the per-step entry point. [`Controller::evaluate`] runs the same law and adds the
+//! diagnostics (`R_c`, `E`, `Ψ`, the Lyapunov values (14), (19), ...).
+//!
 //! Conventions as in `vtol-dynamics`: inertial z axis down, gravity `+g e3`, thrust along
 //! `−R e3`, body-frame `ω` and `τ`, SI units. Errata of the reading notes followed: 2 (hat
 //! of `e_ω` in (16)), 6 (`E = R_cᵀR` also for a set point), 7 (own gyroscopic term), 9
