@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, RealField, Rotation3, Vector3};
 use vtol_dynamics::{Inputs, VehicleParams, VehicleState, all_finite_parts};
-use vtol_so3::{attitude_error, attitude_error_vector, to_f64};
+use vtol_so3::{attitude_error, attitude_error_vector_unchecked, to_f64};
 
 use crate::error::ControlError;
 use crate::gains::Gains;
@@ -15,6 +15,28 @@ use crate::reference::TrackingReference;
 /// dominated by round-off (`tr E` of a rotation by π is `−1` only up to round-off).
 fn domain_margin<T: RealField + Copy>() -> T {
     T::default_epsilon().sqrt()
+}
+
+/// `err`, unless the state or the reference is not finite: then the
+/// [`ControlError::NonFinite`] an up-front check would have given (see `Controller::core`).
+#[cold]
+#[inline(never)]
+fn input_error<T: RealField + Copy>(
+    state: &VehicleState<T>,
+    reference: &TrackingReference<T>,
+    err: ControlError,
+) -> ControlError {
+    if !state.is_finite() {
+        ControlError::NonFinite {
+            what: "vehicle state",
+        }
+    } else if !reference.is_finite() {
+        ControlError::NonFinite {
+            what: "tracking reference",
+        }
+    } else {
+        err
+    }
 }
 
 /// Everything one evaluation computes besides the inputs.
@@ -101,6 +123,9 @@ pub struct Controller<T: RealField + Copy> {
     params: VehicleParams<T>,
     gains: Gains<T>,
     f_min: T,
+    /// The diagonal of `J` when `J` is diagonal (the paper's vehicle), for
+    /// [`Controller::inertia_mul`].
+    inertia_diagonal: Option<Vector3<T>>,
 }
 
 impl<T: RealField + Copy> Controller<T> {
@@ -121,10 +146,13 @@ impl<T: RealField + Copy> Controller<T> {
                 bound: to_f64(bound),
             });
         }
+        let j = params.inertia();
+        let off_diagonal_zero = (0..3).all(|r| (0..3).all(|c| r == c || j[(r, c)] == T::zero()));
         Ok(Self {
             params,
             gains,
             f_min,
+            inertia_diagonal: off_diagonal_zero.then(|| j.diagonal()),
         })
     }
 
@@ -146,6 +174,19 @@ impl<T: RealField + Copy> Controller<T> {
     /// The thrust lower bound `f_min` of Assumption 1.
     pub fn f_min(&self) -> T {
         self.f_min
+    }
+
+    /// `J v` (body frame); 3 products instead of 9 for a diagonal `J`, with the same result
+    /// (the skipped terms are exact zeros).
+    #[inline(always)]
+    fn inertia_mul(&self, v: &Vector3<T>) -> Vector3<T> {
+        match &self.inertia_diagonal {
+            Some(d) => v.component_mul(d),
+            None => {
+                let j = self.params.inertia();
+                j.column(0) * v.x + j.column(1) * v.y + j.column(2) * v.z
+            }
+        }
     }
 
     /// The virtual control `F = k1 σ(e_p) + k2 σ(e_v) + a_ff` (11), `σ(x) = x/√(1 + xᵀx)`,
@@ -173,7 +214,7 @@ impl<T: RealField + Copy> Controller<T> {
     ) -> (Vector3<T>, Saturation<T>, Saturation<T>) {
         let sat_p = Saturation::new(e_p);
         let sat_v = Saturation::new(e_v);
-        let f = (e_p * sat_p.u) * self.gains.k1 + (e_v * sat_v.u) * self.gains.k2 + a_ff;
+        let f = e_p * (self.gains.k1 * sat_p.u) + e_v * (self.gains.k2 * sat_v.u) + a_ff;
         (f, sat_p, sat_v)
     }
 
@@ -193,11 +234,12 @@ impl<T: RealField + Copy> Controller<T> {
         let one = T::one();
         let half = nalgebra::convert::<f64, T>(0.5);
         let e = Rotation3::from_matrix_unchecked(core.e);
-        // Cannot fail: `core` passed the same checks (`attitude_error_vector`).
+        // Fails only if a non-rotation attitude with entries near f64::MAX overflows tr E
+        // (then τ can still be finite): `core` checked `1 + tr E > √ε` and τ's finiteness.
         let err = attitude_error(&e)?;
         let v_p = self.gains.k1 * (core.sat_p_root - one) + half * core.e_v.norm_squared();
-        let v_r = self.gains.alpha1 * err.psi
-            + half * core.e_omega.dot(&(self.params.inertia() * core.e_omega));
+        let v_r =
+            self.gains.alpha1 * err.psi + half * core.e_omega.dot(&self.inertia_mul(&core.e_omega));
         if !(v_p.is_finite() && v_r.is_finite()) {
             return Err(ControlError::NonFinite {
                 what: "control output (overflow)",
@@ -252,25 +294,33 @@ impl<T: RealField + Copy> Controller<T> {
     /// The law itself, shared by [`Controller::evaluate`] and
     /// [`Controller::evaluate_law`]; inlined into both so that `evaluate_law` drops what
     /// only the diagnostics read.
+    ///
+    /// A non-finite state or reference is reported as [`ControlError::NonFinite`] before
+    /// any other error, as if checked first, but the check runs only on the error path:
+    /// every entry of both reaches `f`, `ḟ`, `f̈` or `τ` through products and sums (not only
+    /// through a comparison or a divisor), where NaN stays NaN and ±∞ becomes ±∞ or NaN, so
+    /// a non-finite entry always ends in one of the checks below (`‖F‖` not finite, a
+    /// normalisation refused, or the output check). `tests/law.rs` sets every single entry
+    /// to NaN and ±∞ in turn, at three operating points, to confirm it.
     #[inline(always)]
     fn core(
         &self,
         state: &VehicleState<T>,
         reference: &TrackingReference<T>,
     ) -> Result<Core<T>, ControlError> {
-        if !state.is_finite() {
-            return Err(ControlError::NonFinite {
-                what: "vehicle state",
-            });
-        }
-        if !reference.is_finite() {
-            return Err(ControlError::NonFinite {
-                what: "tracking reference",
-            });
-        }
+        self.core_unchecked_inputs(state, reference)
+            .map_err(|err| input_error(state, reference, err))
+    }
+
+    /// [`Controller::core`] without the input checks.
+    #[inline(always)]
+    fn core_unchecked_inputs(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+    ) -> Result<Core<T>, ControlError> {
         let one = T::one();
         let m = self.params.mass();
-        let j = *self.params.inertia();
         let Gains {
             k1,
             k2,
@@ -295,26 +345,48 @@ impl<T: RealField + Copy> Controller<T> {
         let thrust = m * f_norm;
         // ė_v = a_ff − (f/m) R e3 along (1a), (2a).
         let e_v_dot = a_ff.value - b3 * f_norm;
-        // Ḟ needs only ė_p = e_v and ė_v; then ḟ = m b3cᵀḞ gives ë_v. σ and σ̇ of e_p and
-        // e_v are computed once (`Saturation`), σ̈ once ë_v is known.
+        // Ḟ needs only ė_p = e_v and ė_v; then ḟ = m b3cᵀḞ gives ë_v. With σ(x) = u x and
+        // the jets (u, u̇, ü) of e_p's and e_v's factors (`Saturation`, u and u̇ before ë_v
+        // is known), F's rates collected per vector (e_v and ė_v occur in both σ terms):
+        // Ḟ = k1 u̇_p e_p + (k1 u_p + k2 u̇_v) e_v + k2 u_v ė_v + ȧ_ff,
+        // F̈ = k1 ü_p e_p + (2 k1 u̇_p + k2 ü_v) e_v + (k1 u_p + 2 k2 u̇_v) ė_v + k2 u_v ë_v
+        //     + ä_ff.
+        let two = one + one;
         let sat_p = sat_p.with_rate(&e_p, &e_v);
         let sat_v = sat_v.with_rate(&e_v, &e_v_dot);
-        let f_dot = sat_p.rate(&e_p, &e_v) * k1 + sat_v.rate(&e_v, &e_v_dot) * k2 + a_ff.dot;
+        let (k1u_p, k2u_v) = (k1 * sat_p.u, k2 * sat_v.u);
+        let f_dot = e_p * (k1 * sat_p.u_dot)
+            + e_v * (k1u_p + k2 * sat_v.u_dot)
+            + e_v_dot * k2u_v
+            + a_ff.dot;
         let b3c_value = f_vec * (one / f_norm);
         let f_norm_dot = b3c_value.dot(&f_dot);
         // R (ω × e3) with ω × e3 = (ω_y, −ω_x, 0): ω_y R e1 − ω_x R e2.
         let r_w_e3 = r.column(0) * omega.y - r.column(1) * omega.x;
         let e_v_ddot = a_ff.dot - b3 * f_norm_dot - r_w_e3 * f_norm;
-        let f_ddot = sat_p.jet(&e_p, &e_v, &e_v_dot).ddot * k1
-            + sat_v.jet(&e_v, &e_v_dot, &e_v_ddot).ddot * k2
+        let u_p = sat_p.u_jet(&e_p, &e_v, &e_v_dot);
+        let u_v = sat_v.u_jet(&e_v, &e_v_dot, &e_v_ddot);
+        let f_ddot = e_p * (k1 * u_p.ddot)
+            + e_v * (two * k1 * u_p.dot + k2 * u_v.ddot)
+            + e_v_dot * (k1u_p + two * k2 * u_v.dot)
+            + e_v_ddot * k2u_v
             + a_ff.ddot;
-        let normalized =
-            Jet3::new(f_vec, f_dot, f_ddot).normalized_with(f_norm, b3c_value, f_norm_dot);
+        let f_jet = Jet3::new(f_vec, f_dot, f_ddot);
+        let normalized = f_jet.normalized_with(f_norm, b3c_value, f_norm_dot);
 
         // (5)–(7) and the closed-form ω_c, ω̇_c.
-        let rc = IntermediateAttitude::new(normalized.unit, &reference.heading_jet(), &a_ff)?;
+        let rc = IntermediateAttitude::from_axis(
+            &f_jet,
+            f_norm,
+            b3c_value,
+            f_norm_dot,
+            &reference.heading_jet(),
+            &a_ff,
+        )?;
 
-        // E = R_cᵀ R, e_E (17) (no Ψ: only the diagnostics need it).
+        // E = R_cᵀ R, e_E (17) (no Ψ: only the diagnostics need it). With `1 + tr E > √ε`
+        // `e_E` is finite for a finite E; a non-finite E (from a non-finite or absurdly
+        // large attitude) makes τ non-finite, caught below.
         let e = rc.rotation.matrix().tr_mul(r);
         let trace = e.trace();
         if trace <= domain_margin::<T>() - one {
@@ -322,13 +394,13 @@ impl<T: RealField + Copy> Controller<T> {
                 trace: to_f64(trace),
             });
         }
-        let e_e = attitude_error_vector(&Rotation3::from_matrix_unchecked(e))?;
+        let e_e = attitude_error_vector_unchecked(&e, trace);
         let et_omega_c = e.tr_mul(&rc.omega_c);
         let e_omega = omega - et_omega_c;
         // (16): −α1 e_E − α2 e_ω − (Jω)^∧ω − J ê_ω Eᵀω_c + J Eᵀω̇_c, the two J terms as one
-        // product.
-        let torque = -e_e * alpha1 - e_omega * alpha2 - (j * omega).cross(&omega)
-            + j * (e.tr_mul(&rc.omega_c_dot) - e_omega.cross(&et_omega_c));
+        // product and `ê_ω Eᵀω_c = ω × Eᵀω_c` (as `e_ω = ω − Eᵀω_c`).
+        let torque = e_e * (-alpha1) - e_omega * alpha2 - self.inertia_mul(&omega).cross(&omega)
+            + self.inertia_mul(&(e.tr_mul(&rc.omega_c_dot) - omega.cross(&et_omega_c)));
 
         let law = LawOutput {
             inputs: Inputs { thrust, torque },

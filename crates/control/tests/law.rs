@@ -49,7 +49,8 @@ fn agree(
     Ok(())
 }
 
-/// The 18 state and 24 reference scalars, for injecting special values.
+/// The 9 state scalars besides the attitude and the 24 reference scalars, for injecting
+/// special values.
 fn scalars<'a>(
     s: &'a mut VehicleState<f64>,
     r: &'a mut TrackingReference<f64>,
@@ -114,7 +115,7 @@ proptest! {
         pos in vec3(2.0), vel in vec3(2.0),
         ff in vec3(12.0), ffd in vec3(5.0), ffdd in vec3(5.0),
         heading in vec3(1.0), hd in vec3(2.0), hdd in vec3(2.0),
-        picks in prop::collection::vec((0usize..42, any::<u8>()), 0..4),
+        picks in prop::collection::vec((0usize..33, any::<u8>()), 0..4),
         attitude_scale in prop_oneof![Just(1.0), Just(-1.0), Just(1e200), Just(f64::NAN)],
     ) {
         let mut s = follower;
@@ -126,7 +127,7 @@ proptest! {
         {
             let mut xs = scalars(&mut s, &mut r);
             for (k, which) in picks {
-                // k indexes the 42 state and reference scalars; the 9 attitude entries are
+                // k indexes those 33 scalars; the 9 attitude entries are
                 // set through `attitude_scale`.
                 let n = xs.len();
                 *xs[k % n] = special(which);
@@ -190,4 +191,143 @@ fn agree_on_every_error_path() {
     let mut s = rest;
     s.velocity.x = 1e200;
     check(&s, &hover, "NonFinite");
+}
+
+/// The input checks run only on the error path (see `Controller::core`): every one of the
+/// 42 scalars of the state (attitude entries included) and the reference, set alone to NaN,
+/// +∞ or −∞, must still give `NonFinite` naming the right one, from both entry points, at
+/// ordinary states and references of the three kinds the law meets (a leader reference, a
+/// set point, a reference in the Remark 4 blending zone).
+#[test]
+fn every_non_finite_entry_is_reported() {
+    let c = controller();
+    let p = params();
+    let leader = VehicleState {
+        position: Vector3::new(1.0, -2.0, -10.0),
+        velocity: Vector3::new(0.45, 0.55, 0.5),
+        attitude: vtol_so3::from_euler(0.1, -0.2, 1.0),
+        angular_velocity: Vector3::new(0.01, -0.02, 0.03),
+    };
+    let inputs = LeaderInputs {
+        thrust: 43.3,
+        thrust_dot: 0.3,
+        thrust_ddot: -0.1,
+        torque: Vector3::new(1e-3, -2e-3, 1e-4),
+    };
+    let follower = VehicleState {
+        position: Vector3::new(5.0, 3.0, -4.0),
+        velocity: Vector3::new(-1.0, 0.5, 0.2),
+        attitude: vtol_so3::from_euler(0.3, -0.2, 0.5),
+        angular_velocity: Vector3::new(0.1, 0.2, -0.3),
+    };
+    let hover = TrackingReference::set_point(&p, Vector3::zeros(), Rotation3::identity()).unwrap();
+    let rest = VehicleState::at_rest(Vector3::new(2.0, 0.0, 0.0), Rotation3::identity());
+    let mut blending = hover;
+    blending.heading = (c
+        .virtual_control(&rest.position, &rest.velocity, &hover)
+        .normalize()
+        + Vector3::new(0.03, 0.02, 0.0))
+    .normalize();
+    blending.heading_dot = Vector3::new(0.1, -0.2, 0.05);
+    blending.heading_ddot = Vector3::new(-0.1, 0.3, 0.2);
+    let cases = [
+        (
+            follower,
+            TrackingReference::from_leader(&p, &leader, &inputs),
+        ),
+        (
+            VehicleState::at_rest(
+                Vector3::new(1.0, 2.0, 3.0),
+                vtol_so3::from_euler(0.2, 0.1, 0.0),
+            ),
+            hover,
+        ),
+        (rest, blending),
+    ];
+    assert!(
+        c.evaluate_law(&cases[2].0, &cases[2].1)
+            .unwrap()
+            .heading_fallback
+    );
+    for (s0, r0) in cases {
+        assert!(c.evaluate_law(&s0, &r0).is_ok());
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..42 {
+                let (mut s, mut r) = (s0, r0);
+                let what = if k < 9 {
+                    let mut m = *s.attitude.matrix();
+                    m[k] = bad;
+                    s.attitude = Rotation3::from_matrix_unchecked(m);
+                    "vehicle state"
+                } else {
+                    let mut xs = scalars(&mut s, &mut r);
+                    *xs[k - 9] = bad;
+                    if k - 9 < 9 {
+                        "vehicle state"
+                    } else {
+                        "tracking reference"
+                    }
+                };
+                for result in [
+                    c.evaluate(&s, &r).map(|_| ()),
+                    c.evaluate_law(&s, &r).map(|_| ()),
+                ] {
+                    assert_eq!(
+                        result,
+                        Err(ControlError::NonFinite { what }),
+                        "entry {k} = {bad}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// `τ` is (16) as printed, `−α1 e_E − α2 e_ω − (Jω)^∧ω − J ê_ω Eᵀω_c + J Eᵀω̇_c`
+    /// (hat of `e_ω`, erratum 2), recomputed here from the diagnostics, for the paper's
+    /// diagonal `J` (the law's 3-product path) and for full symmetric positive definite
+    /// `J` (the general path); `evaluate_law` gives the same τ. The law groups the terms
+    /// differently (`J(Eᵀω̇_c − ω × Eᵀω_c)`), so agreement is to round-off: terms are
+    /// O(1e2) at most here, 1e-12 relative to the largest leaves a factor ~50 over ε·terms.
+    #[test]
+    fn torque_is_eq16_for_diagonal_and_full_inertia(
+        leader in state(50.0, 5.0, 1.0),
+        follower in state(50.0, 10.0, 3.0),
+        off in vec3(0.01),
+        full in any::<bool>(),
+    ) {
+        let p0 = params();
+        let j0 = *p0.inertia();
+        let j = if full {
+            // Off-diagonal entries up to 0.01 kg·m² against diagonal ≥ 0.08: still SPD.
+            j0 + Matrix3::new(0.0, off.x, off.y, off.x, 0.0, off.z, off.y, off.z, 0.0)
+        } else {
+            j0
+        };
+        let p = vtol_dynamics::VehicleParams::new(p0.mass(), j, p0.gravity()).unwrap();
+        let c = Controller::new(p, vtol_control::Gains::paper(), 43.3).unwrap();
+        let inputs = LeaderInputs { thrust: 43.3, thrust_dot: 0.2, thrust_ddot: -0.1, torque: off };
+        let r = TrackingReference::from_leader(&p, &leader, &inputs);
+        let Ok(out) = c.evaluate(&follower, &r) else { return Ok(()) };
+        let d = out.diagnostics;
+        let (a1, a2) = (c.gains().alpha1, c.gains().alpha2);
+        let w = follower.angular_velocity;
+        let e = d.attitude_error.matrix();
+        let et_wc = e.transpose() * d.omega_c;
+        let terms = [
+            -d.e_e * a1,
+            -d.e_omega * a2,
+            -(j * w).cross(&w),
+            -(j * d.e_omega.cross(&et_wc)),
+            j * (e.transpose() * d.omega_c_dot),
+        ];
+        let tau16: Vector3<f64> = terms.iter().sum();
+        let scale = terms.iter().map(|t| t.amax()).fold(1.0, f64::max);
+        prop_assert!((out.inputs.torque - tau16).amax() <= 1e-12 * scale,
+            "τ = {:?}, (16) = {tau16:?}", out.inputs.torque);
+        prop_assert_eq!(c.evaluate_law(&follower, &r).unwrap().inputs.torque, out.inputs.torque);
+    }
 }
