@@ -60,6 +60,24 @@ pub enum DynamicsError {
         /// The stepper's minimum step, s.
         min_step: f64,
     },
+    /// A stage of a step asked for an attitude increment `Θ` of vehicle `vehicle` with
+    /// `‖Θ‖ ≥ π`, where the RKMK exponential coordinates stop being meaningful (see the
+    /// `integrator` module: `exp` is a diffeomorphism only on `‖Θ‖ < π`, `J_r⁻¹(Θ)` is
+    /// singular at `2π`). Typically `‖ω‖ dt ≳ π`, a diverging run or absurd rates; the
+    /// remedy is a smaller step. The states are left as they were.
+    #[error(
+        "attitude increment |Θ| = {angle_rad} rad of vehicle {vehicle} reaches π in a step of \
+         dt = {dt} s (body rate ≳ π/dt): reduce the step"
+    )]
+    StepTooLarge {
+        /// Index of the vehicle in the slices passed to the stepper (0 for the
+        /// single-vehicle steps).
+        vehicle: usize,
+        /// `‖Θ‖` of the offending stage increment, rad (∞ if it overflowed).
+        angle_rad: f64,
+        /// The step, s.
+        dt: f64,
+    },
     /// Allocation without thrust limits produced a negative rotor thrust (rotors are
     /// numbered 1–4 as in Section II-A).
     #[error("rotor {rotor} would need negative thrust {value} N")]
@@ -69,6 +87,18 @@ pub enum DynamicsError {
         /// The thrust the exact allocation asks of it, N.
         value: f64,
     },
+}
+
+impl DynamicsError {
+    /// The vehicle the error names, if any ([`DynamicsError::VehicleNonFinite`],
+    /// [`DynamicsError::StepTooLarge`]), as an index into the slices passed to the stepper.
+    pub fn vehicle(&self) -> Option<usize> {
+        match *self {
+            DynamicsError::VehicleNonFinite { vehicle, .. }
+            | DynamicsError::StepTooLarge { vehicle, .. } => Some(vehicle),
+            _ => None,
+        }
+    }
 }
 
 /// The error of a step whose inputs come from a fallible control law.

@@ -158,11 +158,21 @@ fn control_errors_propagate() {
 
 #[test]
 fn blow_up_is_an_error_not_nan() {
-    // A step so large that the state overflows is reported, never returned as NaN.
+    // A step so large that the state overflows is reported, never returned as NaN. A
+    // rotation that large is refused before it overflows (its Θ reaches π: ‖Θ‖² is +∞);
+    // a translational overflow is caught by the finiteness check of the result.
     let p = paper();
     let mut x = tumbling();
     x.angular_velocity = Vector3::new(1e200, 1e200, 1e200);
     let r = step_zoh(Method::Rk4, &p, &x, 1e100, &hover_inputs());
+    assert!(
+        matches!(r, Err(DynamicsError::StepTooLarge { vehicle: 0, angle_rad, .. }) if angle_rad == f64::INFINITY),
+        "{r:?}"
+    );
+    let mut x = tumbling();
+    x.angular_velocity = Vector3::zeros();
+    x.velocity = Vector3::new(1e300, 0.0, 0.0);
+    let r = step_zoh(Method::Rk4, &p, &x, 1e10, &hover_inputs());
     assert!(matches!(r, Err(DynamicsError::NonFinite { .. })), "{r:?}");
 }
 

@@ -155,8 +155,12 @@ impl<T: RealField + Copy> AdaptiveStepper<T> {
     /// bounds) and shrinking it until the error estimate meets the tolerance. The control
     /// law is evaluated at every stage, as in [`crate::step`].
     ///
-    /// Errors: as [`crate::step`], plus [`DynamicsError::StepTooSmall`] when the step
-    /// would have to shrink below `min_step`.
+    /// A trial step whose result is not finite or that asks for an attitude increment
+    /// `‖Θ‖ ≥ π` ([`DynamicsError::StepTooLarge`] in the fixed-step integrators) is
+    /// rejected and retried 5× shorter.
+    ///
+    /// Errors: as [`crate::step`], except that a too-large step is not an error, plus
+    /// [`DynamicsError::StepTooSmall`] when the step would have to shrink below `min_step`.
     pub fn step<E, C>(
         &self,
         params: &VehicleParams<T>,
@@ -221,8 +225,11 @@ impl<T: RealField + Copy> AdaptiveStepper<T> {
                     let e = combine(&Weights::new(&tab.error, tab.stages, h), &ks);
                     (Some(next), self.error_norm(state, &next, &e))
                 }
-                // A blow-up of a too-large trial step is a rejection, not an error.
-                Ok(_) => (None, T::one() / T::zero()),
+                // A blow-up of a too-large trial step, or a stage increment `‖Θ‖ ≥ π`, is a
+                // rejection (shrink by `SHRINK_MIN`), not an error.
+                Ok(_) | Err(StepError::Dynamics(DynamicsError::StepTooLarge { .. })) => {
+                    (None, T::one() / T::zero())
+                }
                 Err(e) => return Err(e),
             };
             let suggested = Self::rescale(h, err).min(self.max_step);

@@ -16,8 +16,11 @@
 //! eq. (1) and `J_r⁻¹(Θ) ω` by two cross products. Stage 0 of an explicit method is the
 //! start state itself and is not copied.
 //!
-//! Steps must keep `‖dt ω‖` well below π (the coordinates are singular at 2π); a step
-//! whose result is not finite is reported as an error.
+//! Every stage increment must satisfy `‖Θ‖ < π` (see [`theta_fits`] for why π): a stage
+//! that asks for more is refused with [`DynamicsError::StepTooLarge`] naming the vehicle
+//! and `‖Θ‖`, before its rates or the control law are evaluated, and the states are left
+//! unchanged. Since `Θ ≈ (c dt) ω`, this means `‖ω‖ dt ≲ π`; it catches a diverging run
+//! whose numbers are still finite. A step whose result is not finite is an error too.
 
 mod adaptive;
 #[cfg(feature = "alloc")]
@@ -128,6 +131,42 @@ pub(crate) fn check_inputs<T: RealField + Copy>(inputs: &Inputs<T>) -> Result<()
     }
 }
 
+/// `‖Θ‖² < π²`: the stage increment `Θ` (squared norm `theta_sq`) lies in the ball where
+/// the RKMK coordinates mean something.
+///
+/// Why π: `exp` maps the open ball `‖Θ‖ < π` diffeomorphically onto SO(3) minus the
+/// half-turns, and no larger ball — at `‖Θ‖ = π`, `exp(Θ) = exp(−Θ)`, and beyond it an
+/// increment is a longer vector than the principal logarithm of the same rotation, so the
+/// local ODE `Θ̇ = J_r⁻¹(Θ) ω` (and the Runge–Kutta error expansion in it) no longer
+/// describes the rotation uniquely; `J_r⁻¹(Θ)` itself has a pole at `‖Θ‖ = 2π` (its
+/// `cot(‖Θ‖/2)` coefficient). Physically, `‖ω‖ dt ≥ π` is a rotation above the step's
+/// Nyquist rate: the sampled attitudes cannot tell it from a slower turn the other way.
+/// Accuracy wants far smaller increments (the error of RK4 scales as `(‖ω‖ dt)⁵`), so the
+/// bound refuses only steps that are meaningless anyway. A NaN passes (it is reported by
+/// the finiteness checks); `+∞` does not.
+#[inline(always)]
+#[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must pass: one comparison, no `is_nan`
+fn theta_fits<T: RealField + Copy>(theta_sq: T) -> bool {
+    !(theta_sq >= T::pi() * T::pi())
+}
+
+/// [`DynamicsError::StepTooLarge`] for `vehicle` with `‖Θ‖² = theta_sq`.
+#[cold]
+#[inline(never)]
+fn step_too_large<T: RealField + Copy>(vehicle: usize, theta_sq: T, dt: T) -> DynamicsError {
+    DynamicsError::StepTooLarge {
+        vehicle,
+        angle_rad: to_f64(theta_sq.sqrt()),
+        dt: to_f64(dt),
+    }
+}
+
+/// The `Θ` block of local coordinates `z`.
+#[inline(always)]
+fn theta_of<T: RealField + Copy>(z: &Tangent<T>) -> Vector3<T> {
+    Vector3::new(z[0], z[1], z[2])
+}
+
 /// `dt` finite and > 0.
 pub(crate) fn check_dt<T: RealField + Copy>(dt: T) -> Result<(), DynamicsError> {
     if dt.is_finite() && dt > T::zero() {
@@ -152,7 +191,7 @@ pub(crate) fn check_t<T: RealField + Copy>(t: T) -> Result<(), DynamicsError> {
 /// returns `R₀` bit for bit.
 #[inline(always)]
 fn apply<T: RealField + Copy>(start: &VehicleState<T>, z: &Tangent<T>) -> VehicleState<T> {
-    let theta = Vector3::new(z[0], z[1], z[2]);
+    let theta = theta_of(z);
     VehicleState {
         attitude: compose(&start.attitude, &exp(&theta)),
         position: start.position + Vector3::new(z[3], z[4], z[5]),
@@ -245,19 +284,78 @@ fn combine<T: RealField + Copy, const W: usize>(
 /// Stage `s ≥ 1` of one vehicle: its stage state from the previous rates, keeping the
 /// stage's `Θ` in the not yet filled slot `ki[s]` (stage `s` reads only slots `< s`, and
 /// the slot is overwritten by the stage's rates), so that the rates need not combine
-/// again.
+/// again; and whether `Θ` [fits](theta_fits) (`‖Θ‖²` is the one `exp` computes too).
 #[inline(always)]
 fn stage_state<T: RealField + Copy, const W: usize>(
     w: &Weights<T, W>,
     s: usize,
     x0: &VehicleState<T>,
     ki: &mut [Tangent<T>; W],
-) -> VehicleState<T> {
+) -> (VehicleState<T>, bool) {
     let z = combine(w, ki);
     ki[s][0] = z[0];
     ki[s][1] = z[1];
     ki[s][2] = z[2];
-    apply(x0, &z)
+    (apply(x0, &z), theta_fits(theta_of(&z).norm_squared()))
+}
+
+/// The first vehicle whose stage-`s` `Θ` (kept in `ks[i][s]` by [`stage_state`]) does not
+/// fit: the lowest index, whichever path built the stage states.
+#[cold]
+#[inline(never)]
+fn stage_too_large<T: RealField + Copy, const W: usize>(
+    ks: &[[Tangent<T>; W]],
+    s: usize,
+    dt: T,
+) -> Result<(), DynamicsError> {
+    for (vehicle, ki) in ks.iter().enumerate() {
+        let theta_sq = theta_of(&ki[s]).norm_squared();
+        if !theta_fits(theta_sq) {
+            return Err(step_too_large(vehicle, theta_sq, dt));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(feature = "alloc")]
+/// Writes the end state of one vehicle, `start · exp(Θ)` with the `b`-weighted increment,
+/// into `out`; returns whether it is acceptable: its `Θ` [fits](theta_fits) and it is
+/// finite.
+#[inline(always)]
+fn finish<T: RealField + Copy, const W: usize>(
+    hb: &Weights<T, W>,
+    x0: &VehicleState<T>,
+    ki: &[Tangent<T>; W],
+    out: &mut VehicleState<T>,
+) -> bool {
+    let z = combine(hb, ki);
+    *out = apply(x0, &z);
+    theta_fits(theta_of(&z).norm_squared()) & out.is_finite()
+}
+
+#[cfg(feature = "alloc")]
+/// The error of the first vehicle whose end state ([`finish`]) is not acceptable, in
+/// vehicle order, `Θ` checked before finiteness: the same error for the sequential and
+/// the parallel path. `next[i]` holds vehicle `i`'s end state.
+#[cold]
+#[inline(never)]
+fn first_bad_end<T: RealField + Copy, const W: usize>(
+    hb: &Weights<T, W>,
+    next: &[VehicleState<T>],
+    ks: &[[Tangent<T>; W]],
+    dt: T,
+) -> Result<(), DynamicsError> {
+    for (vehicle, (x, ki)) in next.iter().zip(ks).enumerate() {
+        let theta_sq = theta_of(&combine(hb, ki)).norm_squared();
+        if !theta_fits(theta_sq) {
+            return Err(step_too_large(vehicle, theta_sq, dt));
+        }
+        check_state(x).map_err(|_| DynamicsError::VehicleNonFinite {
+            vehicle,
+            what: STATE_AFTER_STEP,
+        })?;
+    }
+    Ok(())
 }
 
 /// `Θ` of stage `s` as kept by [`stage_state`]; `None` at stage 0 (`Θ = 0`).
@@ -315,21 +413,34 @@ where
         let h = Weights::new(&tab.a[s], s, dt);
         // Stage 0 of an explicit method is the start itself (row a₀ = 0): no stage states
         // to build, the control sees `start` directly.
+        // Every vehicle's `Θ` is checked (`&`, no short cut: all slots `ks[i][s]` hold
+        // this stage's `Θ`), then the first offender is searched for on the cold path.
         if s > 0 {
+            let mut fits = true;
             #[cfg(feature = "parallel")]
             if parallel {
                 use rayon::prelude::*;
-                stage
+                fits = stage
                     .par_iter_mut()
                     .zip(start.par_iter())
                     .zip(ks.par_iter_mut())
                     .with_min_len(PARALLEL_MIN_VEHICLES / 2)
-                    .for_each(|((st, x0), ki)| *st = stage_state(&h, s, x0, ki));
+                    .map(|((st, x0), ki)| {
+                        let (x, fits) = stage_state(&h, s, x0, ki);
+                        *st = x;
+                        fits
+                    })
+                    .reduce(|| true, |a, b| a & b);
             }
             if !parallel {
                 for ((st, x0), ki) in stage.iter_mut().zip(start).zip(ks.iter_mut()) {
-                    *st = stage_state(&h, s, x0, ki);
+                    let (x, ok) = stage_state(&h, s, x0, ki);
+                    *st = x;
+                    fits &= ok;
                 }
+            }
+            if !fits {
+                stage_too_large(ks, s, dt)?;
             }
         }
         let states: &[VehicleState<T>] = if s == 0 { start } else { stage };
@@ -381,7 +492,8 @@ where
 type Trial<T, const W: usize> = (VehicleState<T>, [Tangent<T>; W]);
 
 /// One step of one vehicle, in local coordinates: returns the new state (not yet checked
-/// for finiteness) and the stage rates (for error estimates).
+/// for finiteness) and the stage rates (for error estimates). Every stage's `Θ`, and the
+/// step's, must fit ([`theta_fits`]; [`DynamicsError::StepTooLarge`] with vehicle 0).
 fn single<T, E, C, const W: usize>(
     tab: &Tableau<W>,
     params: &VehicleParams<T>,
@@ -429,10 +541,12 @@ where
         other => other,
     })?;
     let [ks] = ks;
-    Ok((
-        apply(state, &combine(&Weights::new(&tab.b, tab.stages, dt), &ks)),
-        ks,
-    ))
+    let z = combine(&Weights::new(&tab.b, tab.stages, dt), &ks);
+    let theta_sq = theta_of(&z).norm_squared();
+    if !theta_fits(theta_sq) {
+        return Err(step_too_large(0, theta_sq, dt).into());
+    }
+    Ok((apply(state, &z), ks))
 }
 
 /// One step of `method` from `(t, state)` to `t + dt`, with the inputs given by the
@@ -440,8 +554,9 @@ where
 /// in the paper's analysis).
 ///
 /// Errors: `dt ≤ 0` or non-finite, non-finite `t` or state, non-finite inputs returned
-/// by `control` (all `StepError::Dynamics`), and `control`'s own errors
-/// (`StepError::Control`).
+/// by `control`, a stage attitude increment `‖Θ‖ ≥ π`
+/// ([`DynamicsError::StepTooLarge`], vehicle 0: reduce `dt`) (all `StepError::Dynamics`),
+/// and `control`'s own errors (`StepError::Control`).
 pub fn step<T, E, C>(
     method: Method,
     params: &VehicleParams<T>,
@@ -462,7 +577,7 @@ where
 }
 
 /// One step of `method` with `inputs` held constant over the step (zero-order hold:
-/// digital control at its own rate).
+/// digital control at its own rate). Errors as [`step`].
 pub fn step_zoh<T: RealField + Copy>(
     method: Method,
     params: &VehicleParams<T>,

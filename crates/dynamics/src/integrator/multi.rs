@@ -9,7 +9,7 @@ use core::convert::Infallible;
 use nalgebra::{RealField, Rotation3, Vector3};
 
 use super::{
-    Method, Tangent, Weights, apply, check_dt, check_inputs, check_state, check_t, combine,
+    Method, Tangent, Weights, check_dt, check_inputs, check_state, check_t, finish, first_bad_end,
     no_force, run_stages,
 };
 use crate::error::{DynamicsError, StepError};
@@ -83,7 +83,9 @@ impl<T: RealField + Copy> MultiStepper<T> {
     /// (which holds the previous stage's values). On error `states` is left unchanged.
     ///
     /// Errors: slice lengths ≠ `n`, `dt ≤ 0` or non-finite, non-finite `t`, states or
-    /// inputs (naming the vehicle), and the input function's own errors.
+    /// inputs (naming the vehicle), a stage attitude increment `‖Θ‖ ≥ π`
+    /// ([`DynamicsError::StepTooLarge`] naming the lowest such vehicle, the same with
+    /// and without `parallel`: reduce `dt`), and the input function's own errors.
     pub fn step<E, C>(
         &mut self,
         method: Method,
@@ -171,43 +173,39 @@ impl<T: RealField + Copy> MultiStepper<T> {
             force,
             parallel,
         )?;
-        // Final combination into the stage buffer; commit only if every vehicle is finite.
+        // Final combination into the stage buffer; commit only if every vehicle's `Θ` fits
+        // and its end state is finite (the first offender is searched for on failure).
         let hb = Weights::new(&tab.b, tab.stages, dt);
         #[cfg(feature = "parallel")]
-        if parallel && self.stage.len() >= super::PARALLEL_MIN_VEHICLES {
+        let ok = if parallel && self.stage.len() >= super::PARALLEL_MIN_VEHICLES {
             use rayon::prelude::*;
             self.stage
                 .par_iter_mut()
                 .zip(states.par_iter())
                 .zip(self.ks.par_iter())
                 .with_min_len(super::PARALLEL_MIN_VEHICLES / 2)
-                .for_each(|((st, x0), ki)| {
-                    *st = apply(x0, &combine(&hb, ki));
-                });
-            for (vehicle, st) in self.stage.iter().enumerate() {
-                check_state(st).map_err(|_| DynamicsError::VehicleNonFinite {
-                    vehicle,
-                    what: super::STATE_AFTER_STEP,
-                })?;
-            }
-            states.copy_from_slice(&self.stage);
-            return Ok(());
-        }
-        for (vehicle, ((st, x0), ki)) in self
-            .stage
-            .iter_mut()
-            .zip(states.iter())
-            .zip(&self.ks)
-            .enumerate()
-        {
-            *st = apply(x0, &combine(&hb, ki));
-            check_state(st).map_err(|_| DynamicsError::VehicleNonFinite {
-                vehicle,
-                what: super::STATE_AFTER_STEP,
-            })?;
+                .map(|((st, x0), ki)| finish(&hb, x0, ki, st))
+                .reduce(|| true, |a, b| a & b)
+        } else {
+            self.finish_sequential(&hb, states)
+        };
+        #[cfg(not(feature = "parallel"))]
+        let ok = self.finish_sequential(&hb, states);
+        if !ok {
+            first_bad_end(&hb, &self.stage, &self.ks, dt)?;
         }
         states.copy_from_slice(&self.stage);
         Ok(())
+    }
+
+    /// The end states into the stage buffer, sequentially; whether all are acceptable.
+    #[inline(always)]
+    fn finish_sequential(&mut self, hb: &Weights<T, 4>, states: &[VehicleState<T>]) -> bool {
+        let mut ok = true;
+        for ((st, x0), ki) in self.stage.iter_mut().zip(states).zip(&self.ks) {
+            ok &= finish(hb, x0, ki, st);
+        }
+        ok
     }
 
     /// Advances all `states` by `dt` with `inputs[i]` held constant for vehicle `i`
