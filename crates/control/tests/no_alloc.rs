@@ -1,26 +1,11 @@
 //! `Controller::evaluate`, `Controller::evaluate_law` (and `TrackingReference::from_leader`) allocate nothing.
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::Vector3;
 use vtol_control::{Controller, Gains, TrackingReference};
 use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState};
 
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: vtol_testkit::CountingAllocator = vtol_testkit::CountingAllocator;
 
 #[test]
 fn evaluate_does_not_allocate() {
@@ -44,14 +29,14 @@ fn evaluate_does_not_allocate() {
         .unwrap()
         .inputs
         .thrust;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    for k in 0..1000 {
-        s.position.x = k as f64 * 0.01;
-        let r = TrackingReference::from_leader(&p, &leader, &inputs);
-        acc += c.evaluate(&s, &r).unwrap().inputs.thrust;
-        acc += c.evaluate_law(&s, &r).unwrap().inputs.thrust;
-    }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let ((), n) = vtol_testkit::allocations_during(|| {
+        for k in 0..1000 {
+            s.position.x = k as f64 * 0.01;
+            let r = TrackingReference::from_leader(&p, &leader, &inputs);
+            acc += c.evaluate(&s, &r).unwrap().inputs.thrust;
+            acc += c.evaluate_law(&s, &r).unwrap().inputs.thrust;
+        }
+    });
     assert!(acc > 0.0);
-    assert_eq!(after - before, 0, "evaluate or evaluate_law allocated");
+    assert_eq!(n, 0, "evaluate or evaluate_law allocated");
 }

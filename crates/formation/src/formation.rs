@@ -249,11 +249,10 @@ impl FormationError {
     }
 
     fn dynamics(e: DynamicsError) -> Self {
-        let vehicle = match e {
-            DynamicsError::VehicleNonFinite { vehicle, .. } => Some(vehicle),
-            _ => None,
-        };
-        Self::Dynamics { vehicle, source: e }
+        Self::Dynamics {
+            vehicle: e.vehicle(),
+            source: e,
+        }
     }
 }
 

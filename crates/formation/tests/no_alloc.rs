@@ -2,10 +2,6 @@
 //! both kinematics modes), measured with a counting global allocator. One test function
 //! so that no parallel test disturbs the count.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use nalgebra::Vector3;
 use vtol_control::Gains;
 use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
@@ -15,38 +11,8 @@ use vtol_formation::{
 };
 use vtol_so3::exp;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Only allocations made by the thread under test are counted (the test harness's
-    /// own threads may allocate at any time).
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTING.with(Cell::get) {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: vtol_testkit::CountingAllocator = vtol_testkit::CountingAllocator;
 
 fn formation(
     kinematics: KinematicsMode,
@@ -127,10 +93,9 @@ fn all_faults() -> FaultConfig {
 #[test]
 fn formation_step_does_not_allocate() {
     // The counter sees this thread's allocations.
-    COUNTING.with(|c| c.set(true));
-    let probe: Vec<u8> = std::hint::black_box(Vec::with_capacity(8));
-    COUNTING.with(|c| c.set(false));
-    assert_eq!(ALLOCATIONS.load(Ordering::SeqCst), 1);
+    let (probe, n) =
+        vtol_testkit::allocations_during(|| std::hint::black_box(Vec::<u8>::with_capacity(8)));
+    assert_eq!(n, 1);
     drop(probe);
     for kinematics in [KinematicsMode::Paper, KinematicsMode::Exact] {
         for control in [
@@ -151,16 +116,14 @@ fn formation_step_does_not_allocate() {
                 for _ in 0..10 {
                     f.step(0.005).unwrap();
                 }
-                let before = ALLOCATIONS.load(Ordering::SeqCst);
-                COUNTING.with(|c| c.set(true));
                 let mut ok = true;
-                for _ in 0..500 {
-                    ok &= f.step(0.005).is_ok();
-                }
-                COUNTING.with(|c| c.set(false));
-                let after = ALLOCATIONS.load(Ordering::SeqCst);
+                let ((), n) = vtol_testkit::allocations_during(|| {
+                    for _ in 0..500 {
+                        ok &= f.step(0.005).is_ok();
+                    }
+                });
                 assert!(ok, "every step succeeded");
-                assert_eq!(after - before, 0, "{kinematics:?} {control:?}");
+                assert_eq!(n, 0, "{kinematics:?} {control:?}");
                 // The steps did something (guards against a vacuous loop).
                 assert!((f.time() - 2.55).abs() < 1e-9);
                 if !faults.is_off() {

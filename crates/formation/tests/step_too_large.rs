@@ -53,11 +53,8 @@ fn absurd_follower_spin_names_the_follower() {
     f.step(0.01).unwrap();
 }
 
-/// `FormationError::Dynamics { vehicle }` should name the follower too. Ignored until
-/// `FormationError::dynamics` (formation.rs) maps `StepTooLarge` — e.g. by
-/// `vehicle: e.vehicle()` — it maps only `VehicleNonFinite` today, giving `None`.
+/// `FormationError::Dynamics { vehicle }` names the follower too (not only its `source`).
 #[test]
-#[ignore = "needs FormationError::dynamics to map StepTooLarge (vehicle: e.vehicle())"]
 fn absurd_follower_spin_sets_the_error_vehicle() {
     for fast in [1, 7, 13] {
         let (vehicle, _, _) = step_error(&mut swarm_with_fast(fast));

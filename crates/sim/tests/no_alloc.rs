@@ -3,32 +3,8 @@
 //! the loop steps the formation, updates the per-step extremes and writes log rows.
 //! One test function only, so that no parallel test disturbs the count.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: vtol_testkit::CountingAllocator = vtol_testkit::CountingAllocator;
 
 #[test]
 fn stepping_loop_does_not_allocate() {
@@ -42,14 +18,16 @@ fn stepping_loop_does_not_allocate() {
     let mut first: Option<usize> = None;
     let mut last = 0usize;
     let mut reports = 0usize;
-    let run = vtol_sim::run_with_progress(&scenario, &mut |_| {
-        let now = ALLOCATIONS.load(Ordering::Relaxed);
-        first.get_or_insert(now);
-        last = now;
-        reports += 1;
-        true
-    })
-    .unwrap_or_else(|e| panic!("{e}"));
+    let (run, _) = vtol_testkit::allocations_during(|| {
+        vtol_sim::run_with_progress(&scenario, &mut |_| {
+            let now = vtol_testkit::allocations();
+            first.get_or_insert(now);
+            last = now;
+            reports += 1;
+            true
+        })
+    });
+    let run = run.unwrap_or_else(|e| panic!("{e}"));
     assert!(reports >= 100, "only {reports} reports");
     assert_eq!(run.log.instants(), 101);
     assert_eq!(

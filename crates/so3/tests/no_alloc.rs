@@ -1,28 +1,11 @@
 //! The per-step operations of `vtol-so3` never allocate: counted with a wrapping global
 //! allocator. One test function only, so that no parallel test disturbs the count.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use nalgebra::{Matrix3, Vector3};
 use vtol_so3::*;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: vtol_testkit::CountingAllocator = vtol_testkit::CountingAllocator;
 
 fn step(k: usize) -> f64 {
     let t = k as f64 * 1e-3;
@@ -47,11 +30,11 @@ fn per_step_operations_do_not_allocate() {
     for k in 0..10 {
         acc += step(k); // warm-up
     }
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    for k in 0..1000 {
-        acc += step(k);
-    }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let ((), n) = vtol_testkit::allocations_during(|| {
+        for k in 0..1000 {
+            acc += step(k);
+        }
+    });
     assert!(acc.is_finite());
-    assert_eq!(after - before, 0, "allocations during 1000 steps");
+    assert_eq!(n, 0, "allocations during 1000 steps");
 }
