@@ -308,6 +308,12 @@ struct Agent<T: RealField + Copy> {
     sent: Message<T>,
     /// `ParentTerms` of `sent`, for the children (kept up to date when `publishes`).
     terms: ParentTerms<T>,
+    /// Depth-first stepping ([`Formation::set_depth_first`]): what a publisher sent at
+    /// each integrator stage of the current step (one entry per stage; empty for leaves).
+    staged: Vec<Staged<T>>,
+    /// Depth-first stepping: the state at the end of the current step, committed once
+    /// every vehicle has succeeded.
+    next: VehicleState<T>,
     /// Records touched at most once per control period and the fault machinery, kept
     /// out of line so that a level of agents (what every evaluation walks) stays dense.
     cold: Box<Cold<T>>,
@@ -356,6 +362,58 @@ struct Record<T: RealField + Copy> {
     vl: VirtualLeader<T>,
     /// Whether the reference was the orphan's hold (`Cold::held`) rather than `vl`'s.
     held: bool,
+}
+
+/// What a publisher sent at one integrator stage (depth-first stepping).
+#[derive(Clone, Copy)]
+struct Staged<T: RealField + Copy> {
+    /// The message, with the stage state.
+    sent: Message<T>,
+    /// Its [`ParentTerms`].
+    terms: ParentTerms<T>,
+    /// Whether `sent` is finite.
+    finite: bool,
+}
+
+/// Where a follower reads its parents' messages in place (the ideal link without delay).
+#[derive(Clone, Copy)]
+enum Parents<'a, T: RealField + Copy> {
+    /// Stage by stage: every agent's `sent` and `terms` of this evaluation, with the
+    /// states of all vehicles at this stage (node order).
+    Current {
+        lower: &'a [Agent<T>],
+        states: &'a [VehicleState<T>],
+    },
+    /// Depth-first: the parents' entries `staged[stage]`, their whole step being done.
+    Staged { lower: &'a [Agent<T>], stage: usize },
+}
+
+impl<'a, T: RealField + Copy> Parents<'a, T> {
+    #[inline]
+    fn lower(&self) -> &'a [Agent<T>] {
+        match *self {
+            Parents::Current { lower, .. } | Parents::Staged { lower, .. } => lower,
+        }
+    }
+
+    /// The message of the parent in slot `slot`, as its children read it.
+    #[inline]
+    fn view(&self, sh: &Shared<T>, slot: usize) -> Option<Published<'a, T>> {
+        match *self {
+            Parents::Current { lower, states } => {
+                lower.get(slot).map(|a| a.published_view(sh, states))
+            }
+            Parents::Staged { lower, stage } => lower
+                .get(slot)
+                .and_then(|a| a.staged.get(stage))
+                .map(|st| Published {
+                    message: &st.sent,
+                    state: &st.sent.state,
+                    terms: &st.terms,
+                    finite: st.finite,
+                }),
+        }
+    }
 }
 
 impl<T: RealField + Copy> Agent<T> {
@@ -414,14 +472,15 @@ impl<T: RealField + Copy> Agent<T> {
         &mut self,
         sh: &Shared<T>,
         edges: &Edges<T>,
-        lower: &[Agent<T>],
-        states: &[VehicleState<T>],
+        parents: Parents<'_, T>,
+        truth: &VehicleState<T>,
         record: bool,
         epoch: u64,
         inbox_filled: bool,
         w: usize,
     ) -> Result<Inputs<T>, FormationError> {
         let i = self.node;
+        let lower = parents.lower();
         let range = self.e0..self.e0 + self.np;
         let (Some(parent_slots), Some(lambda), Some(gamma)) = (
             edges.parent.get(range.clone()),
@@ -444,13 +503,6 @@ impl<T: RealField + Copy> Agent<T> {
                 }
             }
         }
-        let Some(truth) = states.get(i) else {
-            return Err(FormationError::InvalidConfig {
-                field: "states",
-                reason: "too few states for the graph (value: the follower)",
-                value: i as f64,
-            });
-        };
         let noisy;
         let measured = match &sh.noise {
             Some(noise) => {
@@ -466,7 +518,7 @@ impl<T: RealField + Copy> Agent<T> {
         let reference = match held {
             None => {
                 let vl = self
-                    .virtual_leader(sh, lower, states, (parent_slots, lambda, gamma), direct)
+                    .virtual_leader(sh, parents, (parent_slots, lambda, gamma), direct)
                     .map_err(|source| FormationError::VirtualLeader {
                         follower: i,
                         source,
@@ -541,8 +593,7 @@ impl<T: RealField + Copy> Agent<T> {
     fn virtual_leader(
         &mut self,
         sh: &Shared<T>,
-        lower: &[Agent<T>],
-        states: &[VehicleState<T>],
+        parents: Parents<'_, T>,
         (parent_slots, lambda, gamma): (&[usize], &[T], &[T]),
         direct: bool,
     ) -> Result<VirtualLeader<T>, VirtualLeaderError> {
@@ -552,10 +603,10 @@ impl<T: RealField + Copy> Agent<T> {
             // graph); it is reported as a length mismatch.
             return match parent_slots {
                 // The common case without the iterator (Lemma 5, see `virtual_leader_from`).
-                [ps] => match lower.get(*ps) {
-                    Some(a) => virtual_leader_from(
+                [ps] => match parents.view(sh, *ps) {
+                    Some(view) => virtual_leader_from(
                         &sh.params,
-                        core::iter::once(a.published_view(sh, states)),
+                        core::iter::once(view),
                         lambda,
                         gamma,
                         sh.kinematics,
@@ -569,9 +620,7 @@ impl<T: RealField + Copy> Agent<T> {
                 _ => virtual_leader_from(
                     &sh.params,
                     ExactLen(
-                        parent_slots
-                            .iter()
-                            .filter_map(|&ps| lower.get(ps).map(|a| a.published_view(sh, states))),
+                        parent_slots.iter().filter_map(|&ps| parents.view(sh, ps)),
                         parent_slots.len(),
                     ),
                     lambda,
@@ -841,6 +890,84 @@ impl<T: RealField + Copy> Agents<T> {
         Ok(())
     }
 
+    /// One continuous-mode step, depth-first ([`Formation::set_depth_first`]): the leader's
+    /// whole step, then each level's followers' whole steps. The formation is triangular
+    /// (a vehicle's stage rates depend on its own stage state and its parents' stage
+    /// messages only), so this is the stage-by-stage RK4 of the whole formation, bit for
+    /// bit, visiting each vehicle once per step instead of once per stage. Only for the
+    /// ideal link without delay, noise, losses or wind (`Shared::state_in_place`). The
+    /// states are written only once every vehicle has succeeded.
+    fn step_depth_first(
+        &mut self,
+        method: Method,
+        params: &[VehicleParams<T>],
+        states: &mut [VehicleState<T>],
+        (t, dt, epoch): (T, T, u64),
+    ) -> Result<(), FormationError> {
+        let sh = &self.shared;
+        let schedule = &self.schedule;
+        let (Some(a0), Some(p0), Some(x0)) =
+            (self.agents.first_mut(), params.first(), states.first())
+        else {
+            return Ok(());
+        };
+        let mut stage = 0;
+        let mut recorded_inputs = None;
+        let leader = |ts: T, x: &VehicleState<T>| {
+            let li = schedule.inputs(ts);
+            if !li.is_finite() {
+                return Err(FormationError::LeaderInputs { t: to_f64(ts) });
+            }
+            if stage == 0 {
+                recorded_inputs = Some(li);
+            }
+            if let Some(st) = a0.staged.get_mut(stage) {
+                st.sent.state = *x;
+                st.sent.thrust = li.thrust;
+                st.sent.thrust_dot = li.thrust_dot;
+                st.sent.thrust_ddot = li.thrust_ddot;
+                st.sent.torque = li.torque;
+                // Its inputs were checked above, its offset is zero.
+                st.finite = x.is_finite();
+                st.terms = ParentTerms::of(&sh.params, x, &st.sent);
+            }
+            stage += 1;
+            Ok(li.inputs())
+        };
+        a0.next = vtol_dynamics::step(method, p0, x0, t, dt, leader)
+            .map_err(|e| unwrap_vehicle_step(0, e))?;
+        let w = self.cur ^ 1;
+        for win in self.level_start.windows(2).skip(1) {
+            let (a, b) = match *win {
+                [a, b] => (a, b),
+                _ => continue,
+            };
+            let (lower, rest) = self.agents.split_at_mut(a);
+            let level = rest.get_mut(..b - a).unwrap_or(&mut []);
+            step_level(
+                sh,
+                &self.edges,
+                level,
+                lower,
+                (method, params, states),
+                (t, dt, epoch, w),
+                self.parallel,
+            )?;
+        }
+        for ag in &self.agents {
+            if let Some(x) = states.get_mut(ag.node) {
+                *x = ag.next;
+            }
+        }
+        if let Some(li) = recorded_inputs {
+            self.leader_inputs = li;
+        }
+        // Every follower succeeded: the records just written become current.
+        self.cur ^= 1;
+        self.recorded = true;
+        Ok(())
+    }
+
     /// Applies the losses due at `t` (the start of a control period).
     ///
     /// The formation's time is accumulated step by step, so a loss scheduled at an exact
@@ -959,11 +1086,20 @@ fn run_level<T: RealField + Copy>(
     filled: bool,
     parallel: bool,
 ) -> Result<(), FormationError> {
+    let eval = |ag: &mut Agent<T>| {
+        let Some(truth) = states.get(ag.node) else {
+            return Err(FormationError::InvalidConfig {
+                field: "states",
+                reason: "too few states for the graph (value: the follower)",
+                value: ag.node as f64,
+            });
+        };
+        let parents = Parents::Current { lower, states };
+        ag.evaluate(sh, edges, parents, truth, record, epoch, filled, w)
+    };
     #[cfg(feature = "parallel")]
     if parallel && level.len() >= 2 * PARALLEL_MIN_CHUNK {
         use rayon::prelude::*;
-        let eval =
-            |ag: &mut Agent<T>| ag.evaluate(sh, edges, lower, states, record, epoch, filled, w);
         let ok = match out.as_deref_mut() {
             Some(out) => level
                 .par_iter_mut()
@@ -986,12 +1122,12 @@ fn run_level<T: RealField + Copy>(
     match out {
         Some(out) => {
             for (ag, u) in level.iter_mut().zip(out.iter_mut()) {
-                *u = ag.evaluate(sh, edges, lower, states, record, epoch, filled, w)?;
+                *u = eval(ag)?;
             }
         }
         None => {
             for ag in level.iter_mut() {
-                ag.cold.inputs = ag.evaluate(sh, edges, lower, states, record, epoch, filled, w)?;
+                ag.cold.inputs = eval(ag)?;
             }
         }
     }
@@ -1022,6 +1158,8 @@ pub struct Formation<T: RealField + Copy> {
     steps: u64,
     faults: FaultConfig,
     wind: Option<WindField<T>>,
+    /// Step continuous mode depth-first where it applies ([`Formation::set_depth_first`]).
+    depth_first: bool,
 }
 
 impl<T: RealField + Copy> Formation<T> {
@@ -1226,6 +1364,22 @@ impl<T: RealField + Copy> Formation<T> {
                     ..blank
                 },
                 terms: ParentTerms::new(&params, &blank),
+                staged: if publishes {
+                    vec![
+                        Staged {
+                            sent: Message {
+                                offset: all_offsets[i],
+                                ..blank
+                            },
+                            terms: ParentTerms::new(&params, &blank),
+                            finite: false,
+                        };
+                        method.stages()
+                    ]
+                } else {
+                    Vec::new()
+                },
+                next: blank.state,
                 cold: Box::new(Cold {
                     held: None,
                     inputs: zero_inputs,
@@ -1313,6 +1467,7 @@ impl<T: RealField + Copy> Formation<T> {
             steps: 0,
             faults,
             wind,
+            depth_first: true,
         })
     }
 
@@ -1325,6 +1480,16 @@ impl<T: RealField + Copy> Formation<T> {
             return Err(FormationError::InvalidTimeStep { dt: to_f64(dt) });
         }
         match self.control {
+            ControlMode::Continuous if self.steps_depth_first() => {
+                self.agents.step_depth_first(
+                    self.method,
+                    &self.params,
+                    &mut self.states,
+                    (self.t, dt, self.steps),
+                )?;
+                self.t += dt;
+                self.steps += 1;
+            }
             ControlMode::Continuous => {
                 let agents = &mut self.agents;
                 let mut first = true;
@@ -1553,6 +1718,27 @@ impl<T: RealField + Copy> Formation<T> {
             .map_or_else(Vector3::zeros, |w| w.force(t, vehicle))
     }
 
+    /// Steps continuous mode depth-first when `on` (the default): each vehicle's whole
+    /// RK4 step at once, level by level, from its parents' messages of every stage —
+    /// instead of all vehicles stage by stage. The same arithmetic in the same order, so
+    /// the same states bit for bit (tested), but each vehicle is visited once per step, so
+    /// the cost per follower stays flat for large swarms. It applies only with the ideal
+    /// link and no delay, sensor noise, parent loss or wind ([`Formation::steps_depth_first`]);
+    /// otherwise, and with `on = false`, the formation steps stage by stage. Where two
+    /// followers fail in one step the error may name another one than stage by stage
+    /// (the first in level order either way).
+    pub fn set_depth_first(&mut self, on: bool) {
+        self.depth_first = on;
+    }
+
+    /// Whether [`Formation::step`] steps depth-first (see [`Formation::set_depth_first`]).
+    pub fn steps_depth_first(&self) -> bool {
+        self.depth_first
+            && matches!(self.control, ControlMode::Continuous)
+            && self.agents.shared.state_in_place
+            && self.wind.is_none()
+    }
+
     /// Evaluates the followers of each hierarchy level in parallel (rayon's global
     /// pool) when `on`. Results are bit-identical to the sequential evaluation: the
     /// followers of a level only read their parents' messages, and every fault draw is
@@ -1596,4 +1782,99 @@ fn unwrap_step(e: StepError<FormationError>) -> FormationError {
         StepError::Control(e) => e,
         StepError::Dynamics(e) => FormationError::dynamics(e),
     }
+}
+
+/// [`unwrap_step`] for the single-vehicle step of vehicle `node` (depth-first stepping):
+/// its errors name no vehicle, or vehicle 0.
+fn unwrap_vehicle_step(node: usize, e: StepError<FormationError>) -> FormationError {
+    unwrap_step(match e {
+        StepError::Dynamics(DynamicsError::NonFinite { what }) => {
+            StepError::Dynamics(DynamicsError::VehicleNonFinite {
+                vehicle: node,
+                what,
+            })
+        }
+        StepError::Dynamics(DynamicsError::StepTooLarge { angle_rad, dt, .. }) => {
+            StepError::Dynamics(DynamicsError::StepTooLarge {
+                vehicle: node,
+                angle_rad,
+                dt,
+            })
+        }
+        other => other,
+    })
+}
+
+/// Depth-first stepping: follower `ag`'s whole step from `start` — Algorithm 1 at each
+/// integrator stage from its parents' messages of that stage (`staged`, their steps being
+/// done), recording its own for its children. The result goes to `ag.next`.
+#[allow(clippy::too_many_arguments)]
+fn vehicle_step<T: RealField + Copy>(
+    sh: &Shared<T>,
+    edges: &Edges<T>,
+    ag: &mut Agent<T>,
+    lower: &[Agent<T>],
+    (method, params, start): (Method, &VehicleParams<T>, &VehicleState<T>),
+    (t, dt, epoch, w): (T, T, u64, usize),
+) -> Result<(), FormationError> {
+    let node = ag.node;
+    let mut stage = 0;
+    let law = |_: T, x: &VehicleState<T>| {
+        let parents = Parents::Staged { lower, stage };
+        let u = ag.evaluate(sh, edges, parents, x, stage == 0, epoch, false, w)?;
+        if let Some(st) = ag.staged.get_mut(stage) {
+            st.sent = Message {
+                state: *x,
+                ..ag.sent
+            };
+            st.terms = ag.terms;
+            st.finite = ag.sent_finite;
+        }
+        stage += 1;
+        Ok(u)
+    };
+    let next = vtol_dynamics::step(method, params, start, t, dt, law)
+        .map_err(|e| unwrap_vehicle_step(node, e))?;
+    ag.next = next;
+    Ok(())
+}
+
+/// Depth-first stepping of one hierarchy level (their parents, in `lower`, are done). In
+/// parallel mode the level is split into disjoint chunks; on error it is re-run
+/// sequentially so the error reported is the first in level order.
+#[allow(clippy::too_many_arguments)]
+fn step_level<T: RealField + Copy>(
+    sh: &Shared<T>,
+    edges: &Edges<T>,
+    level: &mut [Agent<T>],
+    lower: &[Agent<T>],
+    (method, params, states): (Method, &[VehicleParams<T>], &[VehicleState<T>]),
+    clock: (T, T, u64, usize),
+    parallel: bool,
+) -> Result<(), FormationError> {
+    let one = |ag: &mut Agent<T>| {
+        let (Some(p), Some(x)) = (params.get(ag.node), states.get(ag.node)) else {
+            return Err(FormationError::InvalidConfig {
+                field: "states",
+                reason: "too few states for the graph (value: the follower)",
+                value: ag.node as f64,
+            });
+        };
+        vehicle_step(sh, edges, ag, lower, (method, p, x), clock)
+    };
+    #[cfg(feature = "parallel")]
+    if parallel && level.len() >= 2 * PARALLEL_MIN_CHUNK {
+        use rayon::prelude::*;
+        if level
+            .par_iter_mut()
+            .with_min_len(PARALLEL_MIN_CHUNK)
+            .try_for_each(one)
+            .is_ok()
+        {
+            return Ok(());
+        }
+    }
+    #[cfg(not(feature = "parallel"))]
+    let _ = parallel;
+    level.iter_mut().try_for_each(one)
 }
