@@ -1158,8 +1158,9 @@ pub struct Formation<T: RealField + Copy> {
     steps: u64,
     faults: FaultConfig,
     wind: Option<WindField<T>>,
-    /// Step continuous mode depth-first where it applies ([`Formation::set_depth_first`]).
-    depth_first: bool,
+    /// Step continuous mode depth-first where it applies ([`Formation::set_depth_first`]);
+    /// `None`: automatically, when the levels are evaluated in parallel.
+    depth_first: Option<bool>,
 }
 
 impl<T: RealField + Copy> Formation<T> {
@@ -1467,7 +1468,7 @@ impl<T: RealField + Copy> Formation<T> {
             steps: 0,
             faults,
             wind,
-            depth_first: true,
+            depth_first: None,
         })
     }
 
@@ -1718,22 +1719,26 @@ impl<T: RealField + Copy> Formation<T> {
             .map_or_else(Vector3::zeros, |w| w.force(t, vehicle))
     }
 
-    /// Steps continuous mode depth-first when `on` (the default): each vehicle's whole
-    /// RK4 step at once, level by level, from its parents' messages of every stage —
-    /// instead of all vehicles stage by stage. The same arithmetic in the same order, so
-    /// the same states bit for bit (tested), but each vehicle is visited once per step, so
-    /// the cost per follower stays flat for large swarms. It applies only with the ideal
-    /// link and no delay, sensor noise, parent loss or wind ([`Formation::steps_depth_first`]);
-    /// otherwise, and with `on = false`, the formation steps stage by stage. Where two
-    /// followers fail in one step the error may name another one than stage by stage
-    /// (the first in level order either way).
+    /// Steps continuous mode depth-first when `on`: each vehicle's whole RK4 step at once,
+    /// level by level, from its parents' messages of every stage — instead of all
+    /// vehicles stage by stage. The same arithmetic in the same order, so the same states
+    /// bit for bit (tested); one parallel fork-join per level and step instead of one per
+    /// level and stage plus the integrator's pass. By default it is on exactly when the
+    /// levels run in parallel ([`Formation::set_parallel`]): measured on the 2-core dev
+    /// machine it is faster there (1 000 followers: 1.08 vs 1.66 ms per step; 10 000:
+    /// 10.4 vs 12.7 ms) and slower sequentially (10 000: 20.7 vs 17.4 ms; the stage-wise
+    /// pass streams through memory, the depth-first one reads each parent's four stage
+    /// messages). It applies only with the ideal link and no delay, sensor noise, parent
+    /// loss or wind ([`Formation::steps_depth_first`]); otherwise the formation steps
+    /// stage by stage. Where two followers fail in one step the error may name another
+    /// one than stage by stage (the first in level order either way).
     pub fn set_depth_first(&mut self, on: bool) {
-        self.depth_first = on;
+        self.depth_first = Some(on);
     }
 
     /// Whether [`Formation::step`] steps depth-first (see [`Formation::set_depth_first`]).
     pub fn steps_depth_first(&self) -> bool {
-        self.depth_first
+        self.depth_first.unwrap_or(self.agents.parallel)
             && matches!(self.control, ControlMode::Continuous)
             && self.agents.shared.state_in_place
             && self.wind.is_none()

@@ -1,5 +1,5 @@
-//! Depth-first stepping (`Formation::set_depth_first`, the default in continuous mode
-//! with the ideal link) is the stage-by-stage RK4 of the whole formation, bit for bit: the
+//! Depth-first stepping (`Formation::set_depth_first`; by default on with the parallel
+//! levels, continuous mode and the ideal link) is the stage-by-stage RK4 of the whole formation, bit for bit: the
 //! formation is triangular, so the order in which vehicles are visited does not change
 //! any operation. Checked on random layered DAGs (one to three parents, numbered forwards
 //! and backwards), both kinematics modes, both integrators, sequential and parallel.
@@ -102,6 +102,7 @@ fn law_bits(f: &Formation<f64>) -> Vec<u64> {
 /// states, recorded law outputs and time agree bit for bit after every step.
 fn same_both_ways(make: impl Fn() -> FormationConfig<f64>, steps: usize, dt: f64, parallel: bool) {
     let mut df = Formation::new(make()).unwrap();
+    df.set_depth_first(true);
     let mut sb = Formation::new(make()).unwrap();
     sb.set_depth_first(false);
     #[cfg(feature = "parallel")]
@@ -169,12 +170,21 @@ fn depth_first_parallel_equals_stage_by_stage() {
     );
 }
 
-/// Depth-first applies only where its premise holds: not with wind (a force on every
-/// stage) nor after `set_depth_first(false)`.
+/// Depth-first is on by default exactly with the parallel levels, and applies only where
+/// its premise holds: not with wind (a force on every stage).
 #[test]
 fn depth_first_only_where_it_applies() {
     let g = layered(5, 2, 3, 1).unwrap();
     let mut f = Formation::new(config(g.clone(), KinematicsMode::Paper, Method::Rk4, 0)).unwrap();
+    // By default: exactly when the levels run in parallel.
+    assert!(!f.steps_depth_first());
+    #[cfg(feature = "parallel")]
+    {
+        f.set_parallel(true);
+        assert!(f.steps_depth_first());
+        f.set_parallel(false);
+    }
+    f.set_depth_first(true);
     assert!(f.steps_depth_first());
     f.set_depth_first(false);
     assert!(!f.steps_depth_first());
@@ -189,7 +199,8 @@ fn depth_first_only_where_it_applies() {
         }),
         ..FaultConfig::default()
     };
-    let f = Formation::new(cfg).unwrap();
+    let mut f = Formation::new(cfg).unwrap();
+    f.set_depth_first(true);
     assert!(!f.steps_depth_first());
 }
 
