@@ -1,35 +1,20 @@
 //! Depth-first stepping (`Formation::set_depth_first`; by default on with the parallel
-//! levels, continuous mode and the ideal link) is the stage-by-stage RK4 of the whole formation, bit for bit: the
-//! formation is triangular, so the order in which vehicles are visited does not change
-//! any operation. Checked on random layered DAGs (one to three parents, numbered forwards
+//! levels, continuous mode and the ideal link) is the stage-by-stage RK4 of the whole
+//! formation, bit for bit: the formation is triangular, so the order in which vehicles are
+//! visited does not change any operation. Checked on random layered DAGs (one to three parents, numbered forwards
 //! and backwards), both kinematics modes, both integrators, sequential and parallel.
+
+mod common;
+use common::{bits, reversed};
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use vtol_control::Gains;
 use vtol_dynamics::{DynamicsError, Method, SinusoidalTorque, VehicleParams, VehicleState};
 use vtol_formation::{
-    Edge, FaultConfig, Formation, FormationConfig, FormationError, Graph, KinematicsMode, Wind,
-    layered,
+    FaultConfig, Formation, FormationConfig, FormationError, Graph, KinematicsMode, Wind, layered,
 };
 use vtol_so3::exp;
-
-/// `g` with the followers numbered backwards (`i ↦ n + 1 − i`): the level order of the
-/// agents is then not the node order.
-fn reversed(g: &Graph) -> Graph {
-    let n = g.followers();
-    let flip = |i: usize| if i == 0 { 0 } else { n + 1 - i };
-    let edges: Vec<Edge> = g
-        .edges()
-        .iter()
-        .map(|e| Edge {
-            child: flip(e.child),
-            parent: flip(e.parent),
-            weight: e.weight,
-        })
-        .collect();
-    Graph::new(n, &edges).unwrap()
-}
 
 fn config(
     graph: Graph,
@@ -69,19 +54,6 @@ fn config(
     cfg.kinematics = kinematics;
     cfg.method = method;
     cfg
-}
-
-fn bits(f: &Formation<f64>) -> Vec<u64> {
-    f.states()
-        .iter()
-        .flat_map(|s| {
-            let mut v: Vec<u64> = s.position.iter().map(|x| x.to_bits()).collect();
-            v.extend(s.velocity.iter().map(|x| x.to_bits()));
-            v.extend(s.attitude.matrix().iter().map(|x| x.to_bits()));
-            v.extend(s.angular_velocity.iter().map(|x| x.to_bits()));
-            v
-        })
-        .collect()
 }
 
 fn law_bits(f: &Formation<f64>) -> Vec<u64> {

@@ -1,6 +1,9 @@
 //! Faults and disturbances (issue 7): parent loss on the Fig. 4 graph, orphans, sensor
 //! noise, wind, message delay, rotor limits, determinism, and "all faults off".
 
+mod common;
+use common::bits;
+
 use std::f64::consts::PI;
 
 use nalgebra::Vector3;
@@ -111,21 +114,6 @@ fn run(f: &mut Formation<f64>, dt: f64, horizon: f64, window: f64) -> (f64, f64)
         }
     }
     peak
-}
-
-fn bits(f: &Formation<f64>) -> Vec<u64> {
-    f.states()
-        .iter()
-        .flat_map(|s| {
-            s.position
-                .iter()
-                .chain(s.velocity.iter())
-                .chain(s.attitude.matrix().iter())
-                .chain(s.angular_velocity.iter())
-                .map(|x| x.to_bits())
-                .collect::<Vec<_>>()
-        })
-        .collect()
 }
 
 #[test]

@@ -2,34 +2,19 @@
 //! Per-level parallel evaluation is bit-identical to the sequential one, with and
 //! without faults.
 
+mod common;
+use common::{bits, reversed};
+
 use nalgebra::Vector3;
 use vtol_control::Gains;
 use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
 use vtol_formation::{
-    Edge, FaultConfig, Formation, FormationConfig, Graph, ParentLoss, SensorNoise, Wind, layered,
+    FaultConfig, Formation, FormationConfig, Graph, ParentLoss, SensorNoise, Wind, layered,
 };
 use vtol_so3::exp;
 
 fn formation(n: usize, faults: FaultConfig) -> Formation<f64> {
     formation_on(layered(n, 200, 3, 5).unwrap(), faults)
-}
-
-/// `layered(n, 200, 3, 5)` with the followers numbered backwards (`i ↦ n + 1 − i`): every
-/// parent has a larger index than its children, so the level order of the agents is not
-/// the node order.
-fn reversed(n: usize) -> Graph {
-    let g = layered(n, 200, 3, 5).unwrap();
-    let flip = |i: usize| if i == 0 { 0 } else { n + 1 - i };
-    let edges: Vec<Edge> = g
-        .edges()
-        .iter()
-        .map(|e| Edge {
-            child: flip(e.child),
-            parent: flip(e.parent),
-            weight: e.weight,
-        })
-        .collect();
-    Graph::new(n, &edges).unwrap()
 }
 
 fn formation_on(graph: Graph, faults: FaultConfig) -> Formation<f64> {
@@ -62,19 +47,6 @@ fn formation_on(graph: Graph, faults: FaultConfig) -> Formation<f64> {
     );
     cfg.faults = faults;
     Formation::new(cfg).unwrap()
-}
-
-fn bits(f: &Formation<f64>) -> Vec<u64> {
-    f.states()
-        .iter()
-        .flat_map(|s| {
-            let mut v: Vec<u64> = s.position.iter().map(|x| x.to_bits()).collect();
-            v.extend(s.velocity.iter().map(|x| x.to_bits()));
-            v.extend(s.attitude.matrix().iter().map(|x| x.to_bits()));
-            v.extend(s.angular_velocity.iter().map(|x| x.to_bits()));
-            v
-        })
-        .collect()
 }
 
 #[test]
@@ -120,7 +92,7 @@ fn parallel_equals_sequential() {
 /// agents instead of written in place).
 #[test]
 fn parallel_equals_sequential_out_of_node_order() {
-    let g = reversed(600);
+    let g = reversed(&layered(600, 200, 3, 5).unwrap());
     assert!(g.parents(600).is_empty() || g.parents(600).iter().all(|&p| p == 0));
     assert!((1..=600).any(|i| g.parents(i).iter().any(|&p| p > i)));
     let mut seq = formation_on(g.clone(), FaultConfig::default());

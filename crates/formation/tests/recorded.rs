@@ -4,6 +4,9 @@
 //! on demand by the formation), all bit for bit. And the in-place reading of the parents'
 //! messages (ideal link) against the inbox path (a user link that copies).
 
+mod common;
+use common::bits;
+
 use nalgebra::Vector3;
 use vtol_control::{Controller, Gains};
 use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
@@ -112,21 +115,6 @@ fn recorded_outputs_are_the_law_that_ran() {
         assert!(f.output(0).is_none() && f.output(4).is_none());
         assert!(f.law_output(0).is_none() && f.virtual_leader(4).is_none());
     }
-}
-
-fn bits(f: &Formation<f64>) -> Vec<u64> {
-    f.states()
-        .iter()
-        .flat_map(|s| {
-            s.position
-                .iter()
-                .chain(s.velocity.iter())
-                .chain(s.attitude.matrix().iter())
-                .chain(s.angular_velocity.iter())
-                .map(|x| x.to_bits())
-                .collect::<Vec<_>>()
-        })
-        .collect()
 }
 
 /// The ideal link reads the parents' messages (and states) in place; a user link that
