@@ -798,10 +798,7 @@ impl<T: RealField + Copy> Agents<T> {
             if !in_place {
                 sent.state = *s0;
             }
-            sent.thrust = li.thrust;
-            sent.thrust_dot = li.thrust_dot;
-            sent.thrust_ddot = li.thrust_ddot;
-            sent.torque = li.torque;
+            set_leader_inputs(sent, &li);
             if a0.publishes {
                 // The leader's state is the integrator's: checked here, once per stage
                 // (its inputs were checked above, its offset is zero).
@@ -923,10 +920,7 @@ impl<T: RealField + Copy> Agents<T> {
             }
             if let Some(st) = a0.staged.get_mut(stage) {
                 st.sent.state = *x;
-                st.sent.thrust = li.thrust;
-                st.sent.thrust_dot = li.thrust_dot;
-                st.sent.thrust_ddot = li.thrust_ddot;
-                st.sent.torque = li.torque;
+                set_leader_inputs(&mut st.sent, &li);
                 // Its inputs were checked above, its offset is zero.
                 st.finite = x.is_finite();
                 st.terms = ParentTerms::of(&sh.params, x, &st.sent);
@@ -1787,6 +1781,15 @@ fn unwrap_step(e: StepError<FormationError>) -> FormationError {
         StepError::Control(e) => e,
         StepError::Dynamics(e) => FormationError::dynamics(e),
     }
+}
+
+/// The leader's message carries its scheduled inputs (2) and their thrust rates.
+#[inline]
+fn set_leader_inputs<T: RealField + Copy>(sent: &mut Message<T>, li: &LeaderInputs<T>) {
+    sent.thrust = li.thrust;
+    sent.thrust_dot = li.thrust_dot;
+    sent.thrust_ddot = li.thrust_ddot;
+    sent.torque = li.torque;
 }
 
 /// [`unwrap_step`] for the single-vehicle step of vehicle `node` (depth-first stepping):

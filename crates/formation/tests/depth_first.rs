@@ -5,12 +5,11 @@
 //! and backwards), both kinematics modes, both integrators, sequential and parallel.
 
 mod common;
-use common::{bits, reversed};
+use common::{bits, flying_leader, reversed};
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use vtol_control::Gains;
-use vtol_dynamics::{DynamicsError, Method, SinusoidalTorque, VehicleParams, VehicleState};
+use vtol_dynamics::{DynamicsError, Method, VehicleState};
 use vtol_formation::{
     FaultConfig, Formation, FormationConfig, FormationError, Graph, KinematicsMode, Wind, layered,
 };
@@ -39,18 +38,7 @@ fn config(
             )
         })
         .collect();
-    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
-    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
-    let mut cfg = FormationConfig::new(
-        VehicleParams::paper(),
-        Gains::paper(),
-        43.3,
-        leader,
-        Box::new(SinusoidalTorque::paper()),
-        graph,
-        followers,
-        offsets,
-    );
+    let mut cfg = flying_leader(graph, followers, offsets);
     cfg.kinematics = kinematics;
     cfg.method = method;
     cfg

@@ -2,12 +2,14 @@
 //! both kinematics modes), measured with a counting global allocator. One test function
 //! so that no parallel test disturbs the count.
 
+mod common;
+use common::flying_leader;
+
 use nalgebra::Vector3;
-use vtol_control::Gains;
-use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
+use vtol_dynamics::VehicleState;
 use vtol_formation::{
-    ControlMode, FaultConfig, Formation, FormationConfig, KinematicsMode, ParentLoss, RotorLimits,
-    SensorNoise, Wind, layered,
+    ControlMode, FaultConfig, Formation, KinematicsMode, ParentLoss, RotorLimits, SensorNoise,
+    Wind, layered,
 };
 use vtol_so3::exp;
 
@@ -19,7 +21,6 @@ fn formation(
     control: ControlMode<f64>,
     faults: FaultConfig,
 ) -> Formation<f64> {
-    let params = VehicleParams::paper();
     let graph = layered(12, 3, 3, 42).unwrap();
     let offsets: Vec<_> = (0..12)
         .map(|k| Vector3::new(5.0 * k as f64, -3.0 * k as f64, -10.0))
@@ -34,18 +35,7 @@ fn formation(
             )
         })
         .collect();
-    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
-    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
-    let mut cfg = FormationConfig::new(
-        params,
-        Gains::paper(),
-        43.3,
-        leader,
-        Box::new(SinusoidalTorque::paper()),
-        graph,
-        followers,
-        offsets,
-    );
+    let mut cfg = flying_leader(graph, followers, offsets);
     cfg.kinematics = kinematics;
     cfg.control = control;
     cfg.faults = faults;

@@ -3,14 +3,11 @@
 //! without faults.
 
 mod common;
-use common::{bits, reversed};
+use common::{bits, flying_leader, reversed};
 
 use nalgebra::Vector3;
-use vtol_control::Gains;
-use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
-use vtol_formation::{
-    FaultConfig, Formation, FormationConfig, Graph, ParentLoss, SensorNoise, Wind, layered,
-};
+use vtol_dynamics::VehicleState;
+use vtol_formation::{FaultConfig, Formation, Graph, ParentLoss, SensorNoise, Wind, layered};
 use vtol_so3::exp;
 
 fn formation(n: usize, faults: FaultConfig) -> Formation<f64> {
@@ -33,18 +30,7 @@ fn formation_on(graph: Graph, faults: FaultConfig) -> Formation<f64> {
             )
         })
         .collect();
-    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
-    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
-    let mut cfg = FormationConfig::new(
-        VehicleParams::paper(),
-        Gains::paper(),
-        43.3,
-        leader,
-        Box::new(SinusoidalTorque::paper()),
-        graph,
-        followers,
-        offsets,
-    );
+    let mut cfg = flying_leader(graph, followers, offsets);
     cfg.faults = faults;
     Formation::new(cfg).unwrap()
 }

@@ -3,7 +3,7 @@
 use nalgebra::{Matrix3, RealField, Rotation3, Vector3};
 
 use crate::hat::vee_antisymmetric;
-use crate::scalar::c;
+use crate::scalar::{c, poly};
 
 /// Below this angle (rad) `log` uses its Taylor series. At θ = 1e-4 the first omitted
 /// term (5x⁶/112) is ~1e-26, far below `f64` round-off; the closed form has no
@@ -28,18 +28,23 @@ const EXP_SERIES_ANGLE: f64 = 0.12;
 /// Above, both come from one `sin_cos(θ/2)`: `sin θ/θ = sin(θ/2) cos(θ/2)/(θ/2)` and
 /// `(1 − cos θ)/θ² = ½ (sin(θ/2)/(θ/2))²`, neither of which cancels.
 #[inline]
-fn exp_coefficients<T: RealField + Copy>(theta2: T) -> (T, T) {
+pub(crate) fn exp_coefficients<T: RealField + Copy>(theta2: T) -> (T, T) {
     let cut: T = c(EXP_SERIES_ANGLE);
     if theta2 < cut * cut {
-        let x = theta2;
-        let a = T::one()
-            + x * (c::<T>(-1.0 / 6.0)
-                + x * (c::<T>(1.0 / 120.0)
-                    + x * (c::<T>(-1.0 / 5040.0) + x * c::<T>(1.0 / 362880.0))));
-        let b = c::<T>(0.5)
-            + x * (c::<T>(-1.0 / 24.0)
-                + x * (c::<T>(1.0 / 720.0)
-                    + x * (c::<T>(-1.0 / 40320.0) + x * c::<T>(1.0 / 3628800.0))));
+        let a = poly(
+            theta2,
+            &[1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0],
+        );
+        let b = poly(
+            theta2,
+            &[
+                0.5,
+                -1.0 / 24.0,
+                1.0 / 720.0,
+                -1.0 / 40320.0,
+                1.0 / 3628800.0,
+            ],
+        );
         (a, b)
     } else {
         let half = theta2.sqrt() / c(2.0);

@@ -8,7 +8,9 @@
 //! With θ = ‖u‖: `J_r = I − B û + C û²`, `J_l = I + B û + C û²`,
 //! `J_r⁻¹ = I + ½ û + D û²`, `J_l⁻¹ = I − ½ û + D û²`, where
 //! `B = (1 − cos θ)/θ²`, `C = (θ − sin θ)/θ³`, `D = 1/θ² − cos(θ/2)/(2θ sin(θ/2))`.
-//! Each coefficient switches to its Taylor series below θ = 0.3, where the closed forms
+//! `B` is the second Rodrigues coefficient of [`crate::exp`] (one definition; its
+//! half-angle closed form does not cancel, its series starts below 0.12 rad). Each other
+//! coefficient switches to its Taylor series below θ = 0.3, where the closed forms
 //! lose digits to cancellation (`C`, `D` and the derivative coefficients cancel like
 //! `1/θ²`, ~1e-14 relative at 0.3); every series is truncated where the first omitted term
 //! is below `f64` round-off (1.1e-16 relative) at θ = 0.3. These coefficients multiply
@@ -17,39 +19,18 @@
 
 use nalgebra::{Matrix3, RealField, Vector3};
 
+use crate::exp_log::exp_coefficients;
 use crate::hat::hat;
-use crate::scalar::c;
+use crate::scalar::{c, poly};
 
 /// Below this angle the coefficient series are used.
 const SERIES_ANGLE: f64 = 0.3;
 
-/// Horner evaluation of `Σ cₖ xᵏ`.
-fn poly<T: RealField + Copy>(x: T, coeffs: &[f64]) -> T {
-    match coeffs.split_last() {
-        Some((&last, rest)) => rest.iter().rev().fold(c(last), |acc, &k| acc * x + c(k)),
-        None => T::zero(),
-    }
-}
-
-/// `B(θ) = (1 − cos θ)/θ²`.
-fn coeff_b<T: RealField + Copy>(theta: T, theta2: T) -> T {
-    if theta < c(SERIES_ANGLE) {
-        poly(
-            theta2,
-            &[
-                1.0 / 2.0,
-                -1.0 / 24.0,
-                1.0 / 720.0,
-                -1.0 / 40320.0,
-                1.0 / 3628800.0,
-                -1.0 / 479001600.0,
-            ],
-        )
-    } else {
-        let half = theta / c(2.0);
-        let s = half.sin() / half;
-        c::<T>(0.5) * s * s
-    }
+/// `B(θ) = (1 − cos θ)/θ²`: the second Rodrigues coefficient of [`crate::exp`], computed
+/// there (one definition for both).
+#[inline]
+fn coeff_b<T: RealField + Copy>(theta2: T) -> T {
+    exp_coefficients(theta2).1
 }
 
 /// `C(θ) = (θ − sin θ)/θ³`.
@@ -137,7 +118,7 @@ pub fn right_jacobian<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
     let theta2 = u.norm_squared();
     let theta = theta2.sqrt();
     let w = hat(u);
-    Matrix3::identity() - w * coeff_b(theta, theta2) + w * w * coeff_c(theta, theta2)
+    Matrix3::identity() - w * coeff_b(theta2) + w * w * coeff_c(theta, theta2)
 }
 
 /// Left Jacobian `J_l(u) = J_r(−u) = I + B û + C û²`.
@@ -181,7 +162,7 @@ pub fn right_jacobian_derivative<T: RealField + Copy>(
     let w = hat(u);
     let wd = hat(u_dot);
     let rate = u.dot(u_dot);
-    -w * (coeff_db(theta, theta2) * rate) - wd * coeff_b(theta, theta2)
+    -w * (coeff_db(theta, theta2) * rate) - wd * coeff_b(theta2)
         + w * w * (coeff_dc(theta, theta2) * rate)
         + (wd * w + w * wd) * coeff_c(theta, theta2)
 }

@@ -19,6 +19,15 @@ where
     m.iter().all(|x| x.is_finite())
 }
 
+/// Horner evaluation of `Σ cₖ xᵏ` (the Taylor series of the exp/log/Jacobian coefficients).
+#[inline]
+pub(crate) fn poly<T: RealField + Copy>(x: T, coeffs: &[f64]) -> T {
+    match coeffs.split_last() {
+        Some((&last, rest)) => rest.iter().rev().fold(c(last), |acc, &k| acc * x + c(k)),
+        None => T::zero(),
+    }
+}
+
 /// `T` from an `f64` constant (exact for the small constants used here).
 #[inline]
 pub(crate) fn c<T: RealField>(x: f64) -> T {
