@@ -308,14 +308,8 @@ struct Agent<T: RealField + Copy> {
     sent: Message<T>,
     /// `ParentTerms` of `sent`, for the children (kept up to date when `publishes`).
     terms: ParentTerms<T>,
-    /// Depth-first stepping ([`Formation::set_depth_first`]): what a publisher sent at
-    /// each integrator stage of the current step (one entry per stage; empty for leaves).
-    staged: Vec<Staged<T>>,
-    /// Depth-first stepping: the state at the end of the current step, committed once
-    /// every vehicle has succeeded.
-    next: VehicleState<T>,
-    /// Records touched at most once per control period and the fault machinery, kept
-    /// out of line so that a level of agents (what every evaluation walks) stays dense.
+    /// The fault machinery, kept out of line so that a level of agents (what every
+    /// evaluation walks) stays dense.
     cold: Box<Cold<T>>,
 }
 
@@ -327,10 +321,6 @@ struct Cold<T: RealField + Copy> {
     /// What the plant gets, when the slot order is not the node order (else it goes
     /// straight into the integrator's input slice).
     inputs: Inputs<T>,
-    /// What each period's first evaluation recorded, double-buffered: the evaluation
-    /// writes `rec[Agents::cur ^ 1]`, which becomes current only once every agent has
-    /// succeeded (a failed evaluation leaves the accessors on the last good one).
-    rec: [Record<T>; 2],
     noise: NoiseSample<T>,
     status: FollowerStatus,
     /// Per-edge inbox, aligned with the agent's edges (filled by a link, with a delay or
@@ -364,6 +354,26 @@ struct Record<T: RealField + Copy> {
     held: bool,
 }
 
+/// What each period's first evaluation recorded, double-buffered: the evaluation writes
+/// `[Agents::cur ^ 1]`, which becomes current only once every agent has succeeded (a
+/// failed evaluation leaves the accessors on the last good one). Kept by slot in one
+/// dense array ([`Agents::records`]): every step writes one.
+type Records<T> = [Record<T>; 2];
+
+/// Record `cur` of a pair (see [`Records`]).
+#[inline]
+fn current<T: RealField + Copy>(rec: &Records<T>, cur: usize) -> &Record<T> {
+    let [a, b] = rec;
+    if cur == 0 { a } else { b }
+}
+
+/// The most stages of an integration [`Method`] (RK4's four).
+const MAX_STAGES: usize = 4;
+
+/// What a publisher sent at each integrator stage of the current step (depth-first
+/// stepping; kept by slot in one dense array, [`Agents::staged`]; a leaf's is unused).
+type StageMessages<T> = [Staged<T>; MAX_STAGES];
+
 /// What a publisher sent at one integrator stage (depth-first stepping).
 #[derive(Clone, Copy)]
 struct Staged<T: RealField + Copy> {
@@ -384,8 +394,13 @@ enum Parents<'a, T: RealField + Copy> {
         lower: &'a [Agent<T>],
         states: &'a [VehicleState<T>],
     },
-    /// Depth-first: the parents' entries `staged[stage]`, their whole step being done.
-    Staged { lower: &'a [Agent<T>], stage: usize },
+    /// Depth-first: the parents' entries `staged[slot][stage]`, their whole step being
+    /// done.
+    Staged {
+        lower: &'a [Agent<T>],
+        staged: &'a [StageMessages<T>],
+        stage: usize,
+    },
 }
 
 impl<'a, T: RealField + Copy> Parents<'a, T> {
@@ -403,9 +418,9 @@ impl<'a, T: RealField + Copy> Parents<'a, T> {
             Parents::Current { lower, states } => {
                 lower.get(slot).map(|a| a.published_view(sh, states))
             }
-            Parents::Staged { lower, stage } => lower
+            Parents::Staged { staged, stage, .. } => staged
                 .get(slot)
-                .and_then(|a| a.staged.get(stage))
+                .and_then(|s| s.get(stage))
                 .map(|st| Published {
                     message: &st.sent,
                     state: &st.sent.state,
@@ -457,19 +472,13 @@ impl<T: RealField + Copy> Agent<T> {
         }
     }
 
-    /// The committed record `cur` (see [`Cold::rec`]).
-    #[inline]
-    fn record(&self, cur: usize) -> &Record<T> {
-        let [a, b] = &self.cold.rec;
-        if cur == 0 { a } else { b }
-    }
-
     /// Algorithm 1, steps 2–7, for this follower (all parents already evaluated).
-    /// Returns what the plant gets.
+    /// Returns what the plant gets. A recording evaluation writes `rec[w]`.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn evaluate(
         &mut self,
+        rec: &mut Records<T>,
         sh: &Shared<T>,
         edges: &Edges<T>,
         parents: Parents<'_, T>,
@@ -523,7 +532,7 @@ impl<T: RealField + Copy> Agent<T> {
                         follower: i,
                         source,
                     })?;
-                if record && let Some(r) = self.cold.rec.get_mut(w) {
+                if record && let Some(r) = rec.get_mut(w) {
                     r.vl = vl;
                 }
                 vl.reference(&self.sent.offset)
@@ -531,8 +540,8 @@ impl<T: RealField + Copy> Agent<T> {
             Some(held) => {
                 if record {
                     // An orphan keeps its last virtual leader.
-                    let last = self.cold.rec.get(w ^ 1).map(|r| r.vl);
-                    if let (Some(r), Some(vl)) = (self.cold.rec.get_mut(w), last) {
+                    let last = rec.get(w ^ 1).map(|r| r.vl);
+                    if let (Some(r), Some(vl)) = (rec.get_mut(w), last) {
                         r.vl = vl;
                     }
                 }
@@ -576,7 +585,7 @@ impl<T: RealField + Copy> Agent<T> {
             None => law.inputs,
         };
         if record {
-            if let Some(r) = self.cold.rec.get_mut(w) {
+            if let Some(r) = rec.get_mut(w) {
                 r.measured = *measured;
                 r.law = law;
                 r.held = held.is_some();
@@ -653,10 +662,11 @@ impl<T: RealField + Copy> Agent<T> {
     /// orphan, else the recorded virtual leader's), bit for bit the law that ran.
     fn recorded_output(
         &self,
+        rec: &Records<T>,
         sh: &Shared<T>,
         cur: usize,
     ) -> Result<ControlOutput<T>, FormationError> {
-        let rec = self.record(cur);
+        let rec = current(rec, cur);
         let reference = match (rec.held, self.cold.held) {
             (true, Some(held)) => held,
             _ => rec.vl.reference(&self.sent.offset),
@@ -747,6 +757,15 @@ struct Agents<T: RealField + Copy> {
     link: Option<Box<dyn Link<T> + Send>>,
     /// Level-ordered agents; `agents[0]` is the leader.
     agents: Vec<Agent<T>>,
+    /// By slot (aligned with `agents`): each follower's recorded evaluations. Dense
+    /// arrays apart from the agents, like the two below, so that what one step writes
+    /// per vehicle lies in a few sequential streams.
+    records: Vec<Records<T>>,
+    /// By slot: depth-first stepping's stage messages ([`Formation::set_depth_first`]).
+    staged: Vec<StageMessages<T>>,
+    /// By slot: depth-first stepping's end-of-step states, committed once every vehicle
+    /// has succeeded.
+    next: Vec<VehicleState<T>>,
     /// The edges, by agent slot.
     edges: Edges<T>,
     /// `agents[level_start[ℓ]..level_start[ℓ + 1]]` is hierarchy level `ℓ`.
@@ -825,6 +844,7 @@ impl<T: RealField + Copy> Agents<T> {
             };
             let (lower, rest) = self.agents.split_at_mut(a);
             let level = rest.get_mut(..b - a).unwrap_or(&mut []);
+            let records = self.records.get_mut(a..b).unwrap_or(&mut []);
             let filled = match &mut self.link {
                 Some(link) => {
                     for ag in level.iter_mut() {
@@ -863,7 +883,7 @@ impl<T: RealField + Copy> Agents<T> {
             run_level(
                 &self.shared,
                 &self.edges,
-                level,
+                (level, records),
                 lower,
                 states,
                 (record, epoch, self.cur ^ 1),
@@ -893,19 +913,21 @@ impl<T: RealField + Copy> Agents<T> {
     /// messages only), so this is the stage-by-stage RK4 of the whole formation, bit for
     /// bit, visiting each vehicle once per step instead of once per stage. Only for the
     /// ideal link without delay, noise, losses or wind (`Shared::state_in_place`). The
-    /// states are written only once every vehicle has succeeded.
+    /// states are written only once every vehicle has succeeded. Every vehicle flies the
+    /// formation's one `Shared::params`.
     fn step_depth_first(
         &mut self,
         method: Method,
-        params: &[VehicleParams<T>],
         states: &mut [VehicleState<T>],
         (t, dt, epoch): (T, T, u64),
     ) -> Result<(), FormationError> {
         let sh = &self.shared;
         let schedule = &self.schedule;
-        let (Some(a0), Some(p0), Some(x0)) =
-            (self.agents.first_mut(), params.first(), states.first())
-        else {
+        let (Some(s0), Some(n0), Some(x0)) = (
+            self.staged.first_mut(),
+            self.next.first_mut(),
+            states.first(),
+        ) else {
             return Ok(());
         };
         let mut stage = 0;
@@ -918,7 +940,7 @@ impl<T: RealField + Copy> Agents<T> {
             if stage == 0 {
                 recorded_inputs = Some(li);
             }
-            if let Some(st) = a0.staged.get_mut(stage) {
+            if let Some(st) = s0.get_mut(stage) {
                 st.sent.state = *x;
                 set_leader_inputs(&mut st.sent, &li);
                 // Its inputs were checked above, its offset is zero.
@@ -928,7 +950,7 @@ impl<T: RealField + Copy> Agents<T> {
             stage += 1;
             Ok(li.inputs())
         };
-        a0.next = vtol_dynamics::step(method, p0, x0, t, dt, leader)
+        *n0 = vtol_dynamics::step(method, &sh.params, x0, t, dt, leader)
             .map_err(|e| unwrap_vehicle_step(0, e))?;
         let w = self.cur ^ 1;
         for win in self.level_start.windows(2).skip(1) {
@@ -938,19 +960,25 @@ impl<T: RealField + Copy> Agents<T> {
             };
             let (lower, rest) = self.agents.split_at_mut(a);
             let level = rest.get_mut(..b - a).unwrap_or(&mut []);
+            let (staged_lower, staged_rest) = self.staged.split_at_mut(a);
+            let own = Slots {
+                staged: staged_rest.get_mut(..b - a).unwrap_or(&mut []),
+                records: self.records.get_mut(a..b).unwrap_or(&mut []),
+                next: self.next.get_mut(a..b).unwrap_or(&mut []),
+            };
             step_level(
                 sh,
                 &self.edges,
-                level,
-                lower,
-                (method, params, states),
+                (level, own),
+                (lower, staged_lower),
+                (method, states),
                 (t, dt, epoch, w),
                 self.parallel,
             )?;
         }
-        for ag in &self.agents {
-            if let Some(x) = states.get_mut(ag.node) {
-                *x = ag.next;
+        for (ag, x) in self.agents.iter().zip(&self.next) {
+            if let Some(s) = states.get_mut(ag.node) {
+                *s = *x;
             }
         }
         if let Some(li) = recorded_inputs {
@@ -990,7 +1018,10 @@ impl<T: RealField + Copy> Agents<T> {
             };
             let left = ag.drop_edge(e, lambda, gamma);
             let child = ag.node;
-            let recorded_vl = self.recorded.then_some(ag.record(self.cur).vl);
+            let recorded_vl = self
+                .recorded
+                .then(|| self.records.get(slot).map(|r| current(r, self.cur).vl))
+                .flatten();
             let parent = self.slot_to_node(parent_slot);
             self.events.push(FaultEvent::ParentDropped {
                 time: to_f64(t),
@@ -1028,17 +1059,19 @@ impl<T: RealField + Copy> Agents<T> {
         self.agents.get(slot).map_or(0, |a| a.node)
     }
 
-    fn agent(&self, node: usize) -> Option<&Agent<T>> {
-        self.slot_of.get(node).and_then(|&s| self.agents.get(s))
+    /// Node `node`'s agent and records.
+    fn agent(&self, node: usize) -> Option<(&Agent<T>, &Records<T>)> {
+        let s = *self.slot_of.get(node)?;
+        Some((self.agents.get(s)?, self.records.get(s)?))
     }
 
-    /// The agents of followers `1..=n`, in node order.
-    fn followers(&self) -> impl ExactSizeIterator<Item = &Agent<T>> + '_ {
+    /// The agents and records of followers `1..=n`, in node order.
+    fn followers(&self) -> impl ExactSizeIterator<Item = (&Agent<T>, &Records<T>)> + '_ {
         ExactLen(
             self.slot_of
                 .iter()
                 .skip(1)
-                .filter_map(|&s| self.agents.get(s)),
+                .filter_map(|&s| Some((self.agents.get(s)?, self.records.get(s)?))),
             self.slot_of.len().saturating_sub(1),
         )
     }
@@ -1072,7 +1105,7 @@ fn hold_reference<T: RealField + Copy>(
 fn run_level<T: RealField + Copy>(
     sh: &Shared<T>,
     edges: &Edges<T>,
-    level: &mut [Agent<T>],
+    (level, records): (&mut [Agent<T>], &mut [Records<T>]),
     lower: &[Agent<T>],
     states: &[VehicleState<T>],
     (record, epoch, w): (bool, u64, usize),
@@ -1080,7 +1113,7 @@ fn run_level<T: RealField + Copy>(
     filled: bool,
     parallel: bool,
 ) -> Result<(), FormationError> {
-    let eval = |ag: &mut Agent<T>| {
+    let eval = |ag: &mut Agent<T>, rec: &mut Records<T>| {
         let Some(truth) = states.get(ag.node) else {
             return Err(FormationError::InvalidConfig {
                 field: "states",
@@ -1089,7 +1122,7 @@ fn run_level<T: RealField + Copy>(
             });
         };
         let parents = Parents::Current { lower, states };
-        ag.evaluate(sh, edges, parents, truth, record, epoch, filled, w)
+        ag.evaluate(rec, sh, edges, parents, truth, record, epoch, filled, w)
     };
     #[cfg(feature = "parallel")]
     if parallel && level.len() >= 2 * PARALLEL_MIN_CHUNK {
@@ -1097,14 +1130,16 @@ fn run_level<T: RealField + Copy>(
         let ok = match out.as_deref_mut() {
             Some(out) => level
                 .par_iter_mut()
+                .zip(records.par_iter_mut())
                 .zip(out.par_iter_mut())
                 .with_min_len(PARALLEL_MIN_CHUNK)
-                .try_for_each(|(ag, u)| eval(ag).map(|x| *u = x))
+                .try_for_each(|((ag, rec), u)| eval(ag, rec).map(|x| *u = x))
                 .is_ok(),
             None => level
                 .par_iter_mut()
+                .zip(records.par_iter_mut())
                 .with_min_len(PARALLEL_MIN_CHUNK)
-                .try_for_each(|ag| eval(ag).map(|x| ag.cold.inputs = x))
+                .try_for_each(|(ag, rec)| eval(ag, rec).map(|x| ag.cold.inputs = x))
                 .is_ok(),
         };
         if ok {
@@ -1115,13 +1150,13 @@ fn run_level<T: RealField + Copy>(
     let _ = parallel;
     match out {
         Some(out) => {
-            for (ag, u) in level.iter_mut().zip(out.iter_mut()) {
-                *u = eval(ag)?;
+            for ((ag, rec), u) in level.iter_mut().zip(records.iter_mut()).zip(out.iter_mut()) {
+                *u = eval(ag, rec)?;
             }
         }
         None => {
-            for ag in level.iter_mut() {
-                ag.cold.inputs = eval(ag)?;
+            for (ag, rec) in level.iter_mut().zip(records.iter_mut()) {
+                ag.cold.inputs = eval(ag, rec)?;
             }
         }
     }
@@ -1359,36 +1394,9 @@ impl<T: RealField + Copy> Formation<T> {
                     ..blank
                 },
                 terms: ParentTerms::new(&params, &blank),
-                staged: if publishes {
-                    vec![
-                        Staged {
-                            sent: Message {
-                                offset: all_offsets[i],
-                                ..blank
-                            },
-                            terms: ParentTerms::new(&params, &blank),
-                            finite: false,
-                        };
-                        method.stages()
-                    ]
-                } else {
-                    Vec::new()
-                },
-                next: blank.state,
                 cold: Box::new(Cold {
                     held: None,
                     inputs: zero_inputs,
-                    rec: [Record {
-                        measured: blank.state,
-                        law: LawOutput {
-                            inputs: zero_inputs,
-                            thrust_dot: T::zero(),
-                            thrust_ddot: T::zero(),
-                            heading_fallback: false,
-                        },
-                        vl: blank_vl,
-                        held: false,
-                    }; 2],
                     noise: NoiseSample::zero(),
                     status: FollowerStatus {
                         active_parents: p,
@@ -1405,6 +1413,31 @@ impl<T: RealField + Copy> Formation<T> {
                 }),
             });
         }
+        let blank_record = Record {
+            measured: blank.state,
+            law: LawOutput {
+                inputs: zero_inputs,
+                thrust_dot: T::zero(),
+                thrust_ddot: T::zero(),
+                heading_fallback: false,
+            },
+            vl: blank_vl,
+            held: false,
+        };
+        // A publisher's offset goes with its stage messages (its children read it there).
+        let staged = slot_node
+            .iter()
+            .map(|&i| {
+                [Staged {
+                    sent: Message {
+                        offset: all_offsets[i],
+                        ..blank
+                    },
+                    terms: ParentTerms::new(&params, &blank),
+                    finite: false,
+                }; MAX_STAGES]
+            })
+            .collect();
         let events = Vec::with_capacity(losses.len() * 2);
         let wind = faults
             .wind
@@ -1427,6 +1460,9 @@ impl<T: RealField + Copy> Formation<T> {
             schedule,
             link,
             agents,
+            records: vec![[blank_record; 2]; nodes],
+            staged,
+            next: vec![blank.state; nodes],
             edges,
             level_start,
             node_order: slot_node.iter().enumerate().all(|(k, &i)| k == i),
@@ -1478,7 +1514,6 @@ impl<T: RealField + Copy> Formation<T> {
             ControlMode::Continuous if self.steps_depth_first() => {
                 self.agents.step_depth_first(
                     self.method,
-                    &self.params,
                     &mut self.states,
                     (self.t, dt, self.steps),
                 )?;
@@ -1609,13 +1644,13 @@ impl<T: RealField + Copy> Formation<T> {
     pub fn law_outputs(&self) -> impl ExactSizeIterator<Item = &LawOutput<T>> + '_ {
         self.agents
             .followers()
-            .map(|a| &a.record(self.agents.cur).law)
+            .map(|(_, r)| &current(r, self.agents.cur).law)
     }
 
     /// Follower `i`'s [`Formation::law_outputs`] entry (`i` in `1..=n`).
     pub fn law_output(&self, follower: usize) -> Option<&LawOutput<T>> {
         self.follower_agent(follower)
-            .map(|a| &a.record(self.agents.cur).law)
+            .map(|(_, r)| &current(r, self.agents.cur).law)
     }
 
     /// The full control output, with the diagnostics (errors, `R_c`, `E`, `Ψ`, `V_p`,
@@ -1630,14 +1665,14 @@ impl<T: RealField + Copy> Formation<T> {
         let (sh, cur) = (&self.agents.shared, self.agents.cur);
         self.agents
             .followers()
-            .map(|a| a.recorded_output(sh, cur))
+            .map(|(a, r)| a.recorded_output(r, sh, cur))
             .collect()
     }
 
     /// Follower `i`'s [`Formation::outputs`] entry (`i` in `1..=n`; `None` otherwise).
     pub fn output(&self, follower: usize) -> Option<Result<ControlOutput<T>, FormationError>> {
         self.follower_agent(follower)
-            .map(|a| a.recorded_output(&self.agents.shared, self.agents.cur))
+            .map(|(a, r)| a.recorded_output(r, &self.agents.shared, self.agents.cur))
     }
 
     /// The virtual leaders recorded with [`Formation::law_outputs`], followers `1..=n` in
@@ -1645,16 +1680,16 @@ impl<T: RealField + Copy> Formation<T> {
     pub fn virtual_leaders(&self) -> impl ExactSizeIterator<Item = &VirtualLeader<T>> + '_ {
         self.agents
             .followers()
-            .map(|a| &a.record(self.agents.cur).vl)
+            .map(|(_, r)| &current(r, self.agents.cur).vl)
     }
 
     /// Follower `i`'s last virtual leader (`i` in `1..=n`).
     pub fn virtual_leader(&self, follower: usize) -> Option<&VirtualLeader<T>> {
         self.follower_agent(follower)
-            .map(|a| &a.record(self.agents.cur).vl)
+            .map(|(_, r)| &current(r, self.agents.cur).vl)
     }
 
-    fn follower_agent(&self, follower: usize) -> Option<&Agent<T>> {
+    fn follower_agent(&self, follower: usize) -> Option<(&Agent<T>, &Records<T>)> {
         if follower == 0 {
             return None;
         }
@@ -1671,7 +1706,7 @@ impl<T: RealField + Copy> Formation<T> {
     /// After a parent loss the dropped edges read 0 and the others the re-applied (30).
     pub fn gamma(&self, follower: usize) -> &[T] {
         self.follower_agent(follower)
-            .and_then(|a| self.agents.edges.gamma.get(a.e0..a.e0 + a.np))
+            .and_then(|(a, _)| self.agents.edges.gamma.get(a.e0..a.e0 + a.np))
             .unwrap_or(&[])
     }
 
@@ -1680,7 +1715,7 @@ impl<T: RealField + Copy> Formation<T> {
     /// After a parent loss the dropped edges read 0 and the others the re-applied (28).
     pub fn lambda(&self, follower: usize) -> &[T] {
         self.follower_agent(follower)
-            .and_then(|a| self.agents.edges.lambda.get(a.e0..a.e0 + a.np))
+            .and_then(|(a, _)| self.agents.edges.lambda.get(a.e0..a.e0 + a.np))
             .unwrap_or(&[])
     }
 
@@ -1691,7 +1726,7 @@ impl<T: RealField + Copy> Formation<T> {
 
     /// Follower `i`'s fault state (`i` in `1..=n`): parents left, orphaned, saturation.
     pub fn status(&self, follower: usize) -> Option<&FollowerStatus> {
-        self.follower_agent(follower).map(|a| &a.cold.status)
+        self.follower_agent(follower).map(|(a, _)| &a.cold.status)
     }
 
     /// True when follower `i` has lost all its parents (it then hovers at its last
@@ -1813,24 +1848,53 @@ fn unwrap_vehicle_step(node: usize, e: StepError<FormationError>) -> FormationEr
     })
 }
 
+/// One level's own entries of the per-slot arrays of [`Agents`] (aligned with the
+/// level's agents), for depth-first stepping.
+struct Slots<'a, T: RealField + Copy> {
+    staged: &'a mut [StageMessages<T>],
+    records: &'a mut [Records<T>],
+    next: &'a mut [VehicleState<T>],
+}
+
+/// One agent's entries, as the zipped iterators of [`step_level`] yield them.
+type SlotRow<'a, T> = (
+    (
+        (&'a mut Agent<T>, &'a mut StageMessages<T>),
+        &'a mut Records<T>,
+    ),
+    &'a mut VehicleState<T>,
+);
+
 /// Depth-first stepping: follower `ag`'s whole step from `start` — Algorithm 1 at each
-/// integrator stage from its parents' messages of that stage (`staged`, their steps being
-/// done), recording its own for its children. The result goes to `ag.next`.
+/// integrator stage from its parents' messages of that stage (`lower_staged`, their steps
+/// being done), recording its own in `staged` for its children. The result goes to
+/// `next`.
 #[allow(clippy::too_many_arguments)]
 fn vehicle_step<T: RealField + Copy>(
     sh: &Shared<T>,
     edges: &Edges<T>,
-    ag: &mut Agent<T>,
-    lower: &[Agent<T>],
-    (method, params, start): (Method, &VehicleParams<T>, &VehicleState<T>),
+    (ag, staged, rec, next): (
+        &mut Agent<T>,
+        &mut StageMessages<T>,
+        &mut Records<T>,
+        &mut VehicleState<T>,
+    ),
+    (lower, lower_staged): (&[Agent<T>], &[StageMessages<T>]),
+    (method, start): (Method, &VehicleState<T>),
     (t, dt, epoch, w): (T, T, u64, usize),
 ) -> Result<(), FormationError> {
     let node = ag.node;
+    let publishes = ag.publishes;
     let mut stage = 0;
     let law = |_: T, x: &VehicleState<T>| {
-        let parents = Parents::Staged { lower, stage };
-        let u = ag.evaluate(sh, edges, parents, x, stage == 0, epoch, false, w)?;
-        if let Some(st) = ag.staged.get_mut(stage) {
+        let parents = Parents::Staged {
+            lower,
+            staged: lower_staged,
+            stage,
+        };
+        let u = ag.evaluate(rec, sh, edges, parents, x, stage == 0, epoch, false, w)?;
+        // Only children read the stage messages (a leaf's are never read).
+        if publishes && let Some(st) = staged.get_mut(stage) {
             st.sent = Message {
                 state: *x,
                 ..ag.sent
@@ -1841,9 +1905,8 @@ fn vehicle_step<T: RealField + Copy>(
         stage += 1;
         Ok(u)
     };
-    let next = vtol_dynamics::step(method, params, start, t, dt, law)
+    *next = vtol_dynamics::step(method, &sh.params, start, t, dt, law)
         .map_err(|e| unwrap_vehicle_step(node, e))?;
-    ag.next = next;
     Ok(())
 }
 
@@ -1854,27 +1917,35 @@ fn vehicle_step<T: RealField + Copy>(
 fn step_level<T: RealField + Copy>(
     sh: &Shared<T>,
     edges: &Edges<T>,
-    level: &mut [Agent<T>],
-    lower: &[Agent<T>],
-    (method, params, states): (Method, &[VehicleParams<T>], &[VehicleState<T>]),
+    (level, own): (&mut [Agent<T>], Slots<'_, T>),
+    lower: (&[Agent<T>], &[StageMessages<T>]),
+    (method, states): (Method, &[VehicleState<T>]),
     clock: (T, T, u64, usize),
     parallel: bool,
 ) -> Result<(), FormationError> {
-    let one = |ag: &mut Agent<T>| {
-        let (Some(p), Some(x)) = (params.get(ag.node), states.get(ag.node)) else {
+    let Slots {
+        staged,
+        records,
+        next,
+    } = own;
+    let one = |(((ag, st), rec), nx): SlotRow<'_, T>| {
+        let Some(x) = states.get(ag.node) else {
             return Err(FormationError::InvalidConfig {
                 field: "states",
                 reason: "too few states for the graph (value: the follower)",
                 value: ag.node as f64,
             });
         };
-        vehicle_step(sh, edges, ag, lower, (method, p, x), clock)
+        vehicle_step(sh, edges, (ag, st, rec, nx), lower, (method, x), clock)
     };
     #[cfg(feature = "parallel")]
     if parallel && level.len() >= 2 * PARALLEL_MIN_CHUNK {
         use rayon::prelude::*;
         if level
             .par_iter_mut()
+            .zip(staged.par_iter_mut())
+            .zip(records.par_iter_mut())
+            .zip(next.par_iter_mut())
             .with_min_len(PARALLEL_MIN_CHUNK)
             .try_for_each(one)
             .is_ok()
@@ -1884,5 +1955,10 @@ fn step_level<T: RealField + Copy>(
     }
     #[cfg(not(feature = "parallel"))]
     let _ = parallel;
-    level.iter_mut().try_for_each(one)
+    level
+        .iter_mut()
+        .zip(staged.iter_mut())
+        .zip(records.iter_mut())
+        .zip(next.iter_mut())
+        .try_for_each(one)
 }
