@@ -1278,6 +1278,14 @@ impl<T: RealField + Copy> Formation<T> {
             ));
         }
         faults.validate(&graph)?;
+        // Depth-first stepping keeps `MAX_STAGES` stage messages per publisher.
+        if method.stages() > MAX_STAGES {
+            return Err(invalid(
+                "method",
+                "more stages than depth-first stepping keeps (value: the stages)",
+                method.stages() as f64,
+            ));
+        }
         let controller =
             Controller::new(params, gains, f_min).map_err(FormationError::Controller)?;
         let lambda_w = lambda_weights(&graph, &lambda)?;
@@ -1961,4 +1969,22 @@ fn step_level<T: RealField + Copy>(
         .zip(records.iter_mut())
         .zip(next.iter_mut())
         .try_for_each(one)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every integration method fits the stage messages depth-first stepping keeps (the
+    /// construction check refuses one that does not). The match is exhaustive: a new
+    /// method does not compile here until it is listed.
+    #[test]
+    fn every_method_fits_the_stage_messages() {
+        let listed = |m: Method| match m {
+            Method::LieEuler | Method::Rk4 => m,
+        };
+        for m in [Method::LieEuler, Method::Rk4] {
+            assert!(listed(m).stages() <= MAX_STAGES, "{m:?}");
+        }
+    }
 }
