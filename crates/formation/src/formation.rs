@@ -308,8 +308,9 @@ struct Agent<T: RealField + Copy> {
     sent: Message<T>,
     /// `ParentTerms` of `sent`, for the children (kept up to date when `publishes`).
     terms: ParentTerms<T>,
-    /// The fault machinery, kept out of line so that a level of agents (what every
-    /// evaluation walks) stays dense.
+    /// The fault machinery (and the plant inputs of a graph not numbered level by
+    /// level), kept out of line so that a level of agents (what every evaluation walks)
+    /// stays dense.
     cold: Box<Cold<T>>,
 }
 
