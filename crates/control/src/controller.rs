@@ -123,9 +123,6 @@ pub struct Controller<T: RealField + Copy> {
     params: VehicleParams<T>,
     gains: Gains<T>,
     f_min: T,
-    /// The diagonal of `J` when `J` is diagonal (the paper's vehicle), for
-    /// [`Controller::inertia_mul`].
-    inertia_diagonal: Option<Vector3<T>>,
 }
 
 impl<T: RealField + Copy> Controller<T> {
@@ -146,13 +143,10 @@ impl<T: RealField + Copy> Controller<T> {
                 bound: to_f64(bound),
             });
         }
-        let j = params.inertia();
-        let off_diagonal_zero = (0..3).all(|r| (0..3).all(|c| r == c || j[(r, c)] == T::zero()));
         Ok(Self {
             params,
             gains,
             f_min,
-            inertia_diagonal: off_diagonal_zero.then(|| j.diagonal()),
         })
     }
 
@@ -174,19 +168,6 @@ impl<T: RealField + Copy> Controller<T> {
     /// The thrust lower bound `f_min` of Assumption 1.
     pub fn f_min(&self) -> T {
         self.f_min
-    }
-
-    /// `J v` (body frame); 3 products instead of 9 for a diagonal `J`, with the same result
-    /// (the skipped terms are exact zeros).
-    #[inline(always)]
-    fn inertia_mul(&self, v: &Vector3<T>) -> Vector3<T> {
-        match &self.inertia_diagonal {
-            Some(d) => v.component_mul(d),
-            None => {
-                let j = self.params.inertia();
-                j.column(0) * v.x + j.column(1) * v.y + j.column(2) * v.z
-            }
-        }
     }
 
     /// The virtual control `F = k1 σ(e_p) + k2 σ(e_v) + a_ff` (11), `σ(x) = x/√(1 + xᵀx)`,
@@ -238,8 +219,8 @@ impl<T: RealField + Copy> Controller<T> {
         // (then τ can still be finite): `core` checked `1 + tr E > √ε` and τ's finiteness.
         let err = attitude_error(&e)?;
         let v_p = self.gains.k1 * (core.sat_p_root - one) + half * core.e_v.norm_squared();
-        let v_r =
-            self.gains.alpha1 * err.psi + half * core.e_omega.dot(&self.inertia_mul(&core.e_omega));
+        let v_r = self.gains.alpha1 * err.psi
+            + half * core.e_omega.dot(&self.params.inertia_mul(&core.e_omega));
         if !(v_p.is_finite() && v_r.is_finite()) {
             return Err(ControlError::NonFinite {
                 what: "control output (overflow)",
@@ -399,8 +380,11 @@ impl<T: RealField + Copy> Controller<T> {
         let e_omega = omega - et_omega_c;
         // (16): −α1 e_E − α2 e_ω − (Jω)^∧ω − J ê_ω Eᵀω_c + J Eᵀω̇_c, the two J terms as one
         // product and `ê_ω Eᵀω_c = ω × Eᵀω_c` (as `e_ω = ω − Eᵀω_c`).
-        let torque = e_e * (-alpha1) - e_omega * alpha2 - self.inertia_mul(&omega).cross(&omega)
-            + self.inertia_mul(&(e.tr_mul(&rc.omega_c_dot) - omega.cross(&et_omega_c)));
+        let torque =
+            e_e * (-alpha1) - e_omega * alpha2 - self.params.inertia_mul(&omega).cross(&omega)
+                + self
+                    .params
+                    .inertia_mul(&(e.tr_mul(&rc.omega_c_dot) - omega.cross(&et_omega_c)));
 
         let law = LawOutput {
             inputs: Inputs { thrust, torque },

@@ -14,6 +14,16 @@ pub struct VehicleParams<T: RealField + Copy> {
     #[cfg_attr(feature = "serde", serde(skip))]
     inertia_inv: Matrix3<T>,
     gravity: T,
+    /// The diagonals of `J` and `J⁻¹` when both are diagonal (the paper's vehicle), for
+    /// the products with 3 terms instead of 9 ([`VehicleParams::inertia_mul`]).
+    #[cfg_attr(feature = "serde", serde(skip))]
+    diagonal: Option<(Vector3<T>, Vector3<T>)>,
+}
+
+/// The diagonal of `m` if every off-diagonal entry is exactly zero.
+fn diagonal_of<T: RealField + Copy>(m: &Matrix3<T>) -> Option<Vector3<T>> {
+    let off_zero = (0..3).all(|r| (0..3).all(|c| r == c || m[(r, c)] == T::zero()));
+    off_zero.then(|| m.diagonal())
 }
 
 impl<T: RealField + Copy> VehicleParams<T> {
@@ -58,11 +68,13 @@ impl<T: RealField + Copy> VehicleParams<T> {
                 value: to_f64(gravity),
             });
         }
+        let inertia_inv = chol.inverse();
         Ok(Self {
             mass,
             inertia,
-            inertia_inv: chol.inverse(),
+            inertia_inv,
             gravity,
+            diagonal: diagonal_of(&inertia).zip(diagonal_of(&inertia_inv)),
         })
     }
 
@@ -95,10 +107,29 @@ impl<T: RealField + Copy> VehicleParams<T> {
         self.gravity
     }
 
+    /// `J v` (body frame). For a diagonal `J`, 3 products instead of 9, with the same
+    /// result for finite `v` (the skipped terms are exact zeros).
+    #[inline(always)]
+    pub fn inertia_mul(&self, v: &Vector3<T>) -> Vector3<T> {
+        match &self.diagonal {
+            Some((d, _)) => v.component_mul(d),
+            None => self.inertia * v,
+        }
+    }
+
+    /// `J⁻¹ v` (body frame), as [`VehicleParams::inertia_mul`].
+    #[inline(always)]
+    pub fn inertia_inv_mul(&self, v: &Vector3<T>) -> Vector3<T> {
+        match &self.diagonal {
+            Some((_, d)) => v.component_mul(d),
+            None => self.inertia_inv * v,
+        }
+    }
+
     /// `ω̇ = J⁻¹ ((Jω)^∧ ω + τ)`, eq. (1b).
     #[inline]
     pub fn angular_acceleration(&self, omega: &Vector3<T>, torque: &Vector3<T>) -> Vector3<T> {
-        self.inertia_inv * ((self.inertia * omega).cross(omega) + torque)
+        self.inertia_inv_mul(&(self.inertia_mul(omega).cross(omega) + torque))
     }
 }
 

@@ -3,8 +3,9 @@
 mod common;
 
 use common::{asymmetric, tumbling};
+use nalgebra::Matrix3;
 use nalgebra::Vector3;
-use vtol_dynamics::{Inputs, VehicleState, rhs, rhs_with_force};
+use vtol_dynamics::{Inputs, VehicleParams, VehicleState, rhs, rhs_with_force};
 
 #[test]
 fn rhs_matches_eq_1_by_hand() {
@@ -73,4 +74,42 @@ fn state_is_finite_checks_every_entry() {
         *e = f64::MAX;
     }
     assert!(huge.is_finite());
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config::with_cases(256))]
+
+    /// `inertia_mul` and `inertia_inv_mul` are `J v` and `J⁻¹ v`. For a diagonal `J`
+    /// (3 products instead of 9) the result equals the full matrix product bit for bit:
+    /// the skipped terms are exact zeros. For a full `J` the fallback is the product
+    /// itself.
+    #[test]
+    fn inertia_products_match_the_matrices(
+        d in proptest::array::uniform3(0.01f64..10.0),
+        v in proptest::array::uniform3(-1e3f64..1e3),
+        off in -0.2f64..0.2,
+    ) {
+        let v = Vector3::from(v);
+        let diagonal = VehicleParams::new(
+            2.0,
+            Matrix3::from_diagonal(&Vector3::from(d)),
+            9.81,
+        )
+        .unwrap();
+        let (j, j_inv) = (*diagonal.inertia(), *diagonal.inertia_inv());
+        // J⁻¹ of a diagonal J is diagonal to the bit, so the 3-product path is the one
+        // taken (it requires both J and J⁻¹ to be diagonal).
+        for (r, c) in [(0, 1), (0, 2), (1, 0), (1, 2), (2, 0), (2, 1)] {
+            proptest::prop_assert_eq!(j_inv[(r, c)], 0.0);
+        }
+        proptest::prop_assert_eq!(diagonal.inertia_mul(&v), j * v);
+        proptest::prop_assert_eq!(diagonal.inertia_inv_mul(&v), j_inv * v);
+        // A full J: the diagonal plus 0.5 keeps it positive definite with |off| ≤ 0.2.
+        let mut full = Matrix3::from_diagonal(&Vector3::from(d).add_scalar(0.5));
+        full[(0, 1)] = off;
+        full[(1, 0)] = off;
+        let p = VehicleParams::new(2.0, full, 9.81).unwrap();
+        proptest::prop_assert_eq!(p.inertia_mul(&v), full * v);
+        proptest::prop_assert_eq!(p.inertia_inv_mul(&v), *p.inertia_inv() * v);
+    }
 }

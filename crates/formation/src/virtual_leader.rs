@@ -116,15 +116,17 @@ impl<T: RealField + Copy> VirtualLeader<T> {
     /// `b1d = R_vt e₁` (Algorithm 1, step 5) and its first two time derivatives:
     /// `ḃ1d = R_vt (ω_vt × e₁)`, `b̈1d = R_vt (ω_vt × (ω_vt × e₁) + ω̇_vt × e₁)`.
     pub fn heading(&self) -> [Vector3<T>; 3] {
-        let e1 = Vector3::x();
         let w = self.angular_velocity;
-        let we1 = w.cross(&e1);
+        let wd = self.angular_acceleration;
         let r = self.attitude.matrix();
+        // ω × (ω × e₁) = (ω·e₁) ω − |ω|² e₁ = (−(ω_y² + ω_z²), ω_x ω_y, ω_x ω_z) and
+        // ω̇ × e₁ = (0, ω̇_z, −ω̇_y), in components (no products with the zeros of e₁).
+        let c = Vector3::new(-(w.y * w.y + w.z * w.z), w.x * w.y + wd.z, w.x * w.z - wd.y);
         [
             // R e₁ is the first column; R (ω × e₁) = ω_z R e₂ − ω_y R e₃.
             r.column(0).into_owned(),
             r.column(1) * w.z - r.column(2) * w.y,
-            r * (w.cross(&we1) + self.angular_acceleration.cross(&e1)),
+            r * c,
         ]
     }
 }
@@ -217,20 +219,24 @@ impl<T: RealField + Copy> ParentTerms<T> {
     /// [`ParentTerms::new`] with the sender's state `s` given apart (`m.state` unread).
     #[inline]
     pub(crate) fn of(params: &VehicleParams<T>, s: &VehicleState<T>, m: &Message<T>) -> Self {
-        let e3 = Vector3::z();
         let two = T::one() + T::one();
         let w = s.angular_velocity;
         let w_dot = params.angular_acceleration(&w, &m.torque);
-        let we3 = w.cross(&e3);
-        let r = &s.attitude;
+        let r = s.attitude.matrix();
+        let b3 = r.column(2);
+        // In components, without products with the zeros of e₃: R (ω × e₃) = ω_y R e₁ −
+        // ω_x R e₂; ω × (ω × e₃) + ω̇ × e₃ = (ω_x ω_z + ω̇_y, ω_y ω_z − ω̇_x, −(ω_x² + ω_y²)).
+        let r_we3 = r.column(0) * w.y - r.column(1) * w.x;
+        let c = Vector3::new(
+            w.x * w.z + w_dot.y,
+            w.y * w.z - w_dot.x,
+            -(w.x * w.x + w.y * w.y),
+        );
         Self {
             w_dot,
-            a: r.matrix().column(2) * m.thrust,
-            a_dot: r * (e3 * m.thrust_dot + we3 * m.thrust),
-            a_ddot: r
-                * (e3 * m.thrust_ddot
-                    + we3 * (two * m.thrust_dot)
-                    + (w.cross(&we3) + w_dot.cross(&e3)) * m.thrust),
+            a: b3 * m.thrust,
+            a_dot: b3 * m.thrust_dot + r_we3 * m.thrust,
+            a_ddot: b3 * m.thrust_ddot + r_we3 * (two * m.thrust_dot) + (r * c) * m.thrust,
         }
     }
 }
