@@ -18,14 +18,14 @@ fn formation(n: usize) -> Formation<f64> {
     Formation::new(cfg).expect("valid formation")
 }
 
-/// Wall seconds per step: the median of five batches of steps (each ~0.2 s of
+/// Wall seconds per step: the median of five batches of steps (each ~0.2–1 s of
 /// measurement), so that a burst of other load on the machine moves the figure less.
 fn time_steps(f: &mut Formation<f64>) -> f64 {
     for _ in 0..3 {
         f.step(DT).expect("step");
     }
     let n = f.followers().max(1);
-    let steps = (40_000 / n).clamp(4, 400);
+    let steps = (200_000 / n).clamp(20, 2000);
     let mut batches = [0.0; 5];
     for b in &mut batches {
         let start = Instant::now();
