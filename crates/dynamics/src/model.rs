@@ -108,7 +108,8 @@ impl<T: RealField + Copy> VehicleParams<T> {
     }
 
     /// `J v` (body frame). For a diagonal `J`, 3 products instead of 9, with the same
-    /// result for finite `v` (the skipped terms are exact zeros).
+    /// values for finite `v` (the skipped terms are exact zeros; only the sign of a zero
+    /// entry can differ).
     #[inline(always)]
     pub fn inertia_mul(&self, v: &Vector3<T>) -> Vector3<T> {
         match &self.diagonal {
