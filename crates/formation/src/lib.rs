@@ -24,7 +24,7 @@ pub use formation::{
 };
 pub use graph::{Edge, Graph, GraphError, layered};
 pub use message::Message;
-pub use swarm::layered_swarm;
+pub use swarm::{flying_leader, layered_swarm};
 pub use virtual_leader::{KinematicsMode, VirtualLeader, VirtualLeaderError, virtual_leader};
 pub use weights::{
     DEFAULT_LAMBDA, EdgeWeights, LambdaConfig, LambdaOverride, WeightError, gamma_row,

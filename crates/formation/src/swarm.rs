@@ -7,7 +7,7 @@ use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
 use vtol_so3::exp;
 
 use crate::formation::FormationConfig;
-use crate::graph::{GraphError, layered};
+use crate::graph::{Graph, GraphError, layered};
 
 /// `followers` paper vehicles (Section V) over `layered(followers, width, 3, seed)`, tracking
 /// the Section V-B leader (`f0 = 43.3 N`, sinusoidal torque, `v0 = [0.45, 0.55, 0.5]` m/s).
@@ -35,16 +35,28 @@ pub fn layered_swarm(
         .iter()
         .map(|d| VehicleState::at_rest(d + Vector3::new(1.0, -1.0, 2.0), start))
         .collect();
+    Ok(flying_leader(graph, states, offsets))
+}
+
+/// A Section V-B style formation on any `graph`: the paper's vehicle and gains,
+/// `f_min = 43.3 N`, and a leader starting at the origin with yaw 1 rad and velocity
+/// `[0.45, 0.55, 0.5]` m/s under the paper's sinusoidal torque schedule; `followers` and
+/// `offsets` (`d_i0`, m) are by follower, as in [`FormationConfig::new`].
+pub fn flying_leader(
+    graph: Graph,
+    followers: Vec<VehicleState<f64>>,
+    offsets: Vec<Vector3<f64>>,
+) -> FormationConfig<f64> {
     let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
     leader.velocity = Vector3::new(0.45, 0.55, 0.5);
-    Ok(FormationConfig::new(
+    FormationConfig::new(
         VehicleParams::paper(),
         Gains::paper(),
         43.3,
         leader,
         Box::new(SinusoidalTorque::paper()),
         graph,
-        states,
+        followers,
         offsets,
-    ))
+    )
 }

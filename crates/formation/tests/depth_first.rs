@@ -5,13 +5,14 @@
 //! and backwards), both kinematics modes, both integrators, sequential and parallel.
 
 mod common;
-use common::{bits, flying_leader, reversed};
+use common::{bits, reversed};
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use vtol_dynamics::{DynamicsError, Method, VehicleState};
 use vtol_formation::{
-    FaultConfig, Formation, FormationConfig, FormationError, Graph, KinematicsMode, Wind, layered,
+    FaultConfig, Formation, FormationConfig, FormationError, Graph, KinematicsMode, Wind,
+    flying_leader, layered,
 };
 use vtol_so3::exp;
 

@@ -2,14 +2,11 @@
 //! both kinematics modes), measured with a counting global allocator. One test function
 //! so that no parallel test disturbs the count.
 
-mod common;
-use common::flying_leader;
-
 use nalgebra::Vector3;
 use vtol_dynamics::VehicleState;
 use vtol_formation::{
     ControlMode, FaultConfig, Formation, KinematicsMode, ParentLoss, RotorLimits, SensorNoise,
-    Wind, layered,
+    Wind, flying_leader, layered,
 };
 use vtol_so3::exp;
 

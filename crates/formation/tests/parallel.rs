@@ -3,11 +3,13 @@
 //! without faults.
 
 mod common;
-use common::{bits, flying_leader, reversed};
+use common::{bits, reversed};
 
 use nalgebra::Vector3;
 use vtol_dynamics::VehicleState;
-use vtol_formation::{FaultConfig, Formation, Graph, ParentLoss, SensorNoise, Wind, layered};
+use vtol_formation::{
+    FaultConfig, Formation, Graph, ParentLoss, SensorNoise, Wind, flying_leader, layered,
+};
 use vtol_so3::exp;
 
 fn formation(n: usize, faults: FaultConfig) -> Formation<f64> {

@@ -1,33 +1,7 @@
 //! Fixtures shared by the formation's integration tests.
 #![allow(dead_code)] // each test binary uses a subset
 
-use nalgebra::Vector3;
-use vtol_control::Gains;
-use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
-use vtol_formation::{Edge, Formation, FormationConfig, Graph};
-use vtol_so3::exp;
-
-/// A Section V-B style formation on `graph`: the paper's vehicle and gains, `f_min` =
-/// 43.3 N, and a leader starting at the origin with yaw 1 rad and velocity
-/// (0.45, 0.55, 0.5) m/s under the paper's sinusoidal torque schedule.
-pub fn flying_leader(
-    graph: Graph,
-    followers: Vec<VehicleState<f64>>,
-    offsets: Vec<Vector3<f64>>,
-) -> FormationConfig<f64> {
-    let mut leader = VehicleState::at_rest(Vector3::zeros(), exp(&Vector3::new(0.0, 0.0, 1.0)));
-    leader.velocity = Vector3::new(0.45, 0.55, 0.5);
-    FormationConfig::new(
-        VehicleParams::paper(),
-        Gains::paper(),
-        43.3,
-        leader,
-        Box::new(SinusoidalTorque::paper()),
-        graph,
-        followers,
-        offsets,
-    )
-}
+use vtol_formation::{Edge, Formation, Graph};
 
 /// Every state entry of every vehicle as bits, for bit-for-bit comparisons.
 pub fn bits(f: &Formation<f64>) -> Vec<u64> {
