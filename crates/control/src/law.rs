@@ -6,6 +6,7 @@ use vtol_dynamics::{VehicleParams, VehicleState};
 
 use crate::controller::{Controller, LawOutput};
 use crate::error::ControlError;
+use crate::heading::HeadingState;
 use crate::reference::TrackingReference;
 
 /// A tracking law for one under-actuated VTOL vehicle: from the measured state and a
@@ -48,6 +49,39 @@ pub trait TrackingLaw<T: RealField + Copy> {
         state: &VehicleState<T>,
         reference: &TrackingReference<T>,
     ) -> Result<LawOutput<T>, ControlError>;
+
+    /// The heading reference to fly next, from the one flown last (`prev`): the hybrid
+    /// selection of [`crate::heading`] for a law that has one; a law without a hybrid
+    /// heading keeps `prev` (the default).
+    ///
+    /// # Errors
+    /// As [`TrackingLaw::evaluate_law`].
+    #[inline]
+    fn select_heading(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+        prev: HeadingState,
+    ) -> Result<HeadingState, ControlError> {
+        let _ = (state, reference);
+        Ok(prev)
+    }
+
+    /// [`TrackingLaw::evaluate_law`] with the heading reference `heading` held by the
+    /// caller (one [`HeadingState`] per vehicle). The default ignores it.
+    ///
+    /// # Errors
+    /// As [`TrackingLaw::evaluate_law`].
+    #[inline]
+    fn evaluate_law_with(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+        heading: HeadingState,
+    ) -> Result<LawOutput<T>, ControlError> {
+        let _ = heading;
+        self.evaluate_law(state, reference)
+    }
 }
 
 impl<T: RealField + Copy> TrackingLaw<T> for Controller<T> {
@@ -63,5 +97,25 @@ impl<T: RealField + Copy> TrackingLaw<T> for Controller<T> {
         reference: &TrackingReference<T>,
     ) -> Result<LawOutput<T>, ControlError> {
         Controller::evaluate_law(self, state, reference)
+    }
+
+    #[inline]
+    fn select_heading(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+        prev: HeadingState,
+    ) -> Result<HeadingState, ControlError> {
+        Controller::select_heading(self, state, reference, prev)
+    }
+
+    #[inline]
+    fn evaluate_law_with(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+        heading: HeadingState,
+    ) -> Result<LawOutput<T>, ControlError> {
+        Controller::evaluate_law_with(self, state, reference, heading)
     }
 }
