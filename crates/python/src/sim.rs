@@ -62,6 +62,34 @@ fn columns<'py>(py: Python<'py>, rows: &[LogRow]) -> PyResult<Bound<'py, PyDict>
     for (k, name) in ["q_w", "q_x", "q_y", "q_z"].into_iter().enumerate() {
         put(name, col(&|r| r.attitude_quaternion()[k]))?;
     }
+    for (k, name) in ["rc_q_w", "rc_q_x", "rc_q_y", "rc_q_z"]
+        .into_iter()
+        .enumerate()
+    {
+        put(name, col(&|r| r.commanded_attitude[k]))?;
+    }
+    for (k, name) in ["e_e_x", "e_e_y", "e_e_z"].into_iter().enumerate() {
+        put(name, col(&|r| r.e_e[k]))?;
+    }
+    put("lyap_v_p", col(&|r| r.v_p))?;
+    put("lyap_v_r", col(&|r| r.v_r))?;
+    put("f_margin_21_n", col(&|r| r.thrust_margin))?;
+    d.set_item(
+        "heading_ref",
+        PyArray1::from_vec(
+            py,
+            rows.iter()
+                .map(|r| u64::from(r.heading_reference))
+                .collect(),
+        ),
+    )?;
+    d.set_item(
+        "heading_switches",
+        PyArray1::from_vec(
+            py,
+            rows.iter().map(|r| u64::from(r.heading_switches)).collect(),
+        ),
+    )?;
     d.set_item(
         "agent",
         PyArray1::from_vec(py, rows.iter().map(|r| r.agent as u64).collect()),

@@ -110,3 +110,31 @@ def test_formation_steps_match_the_run(scenario_file):
     assert outs["thrust"].shape == (agents - 1,)
     assert outs["torque"].shape == (agents - 1, 3)
     assert np.all(np.isfinite(outs["thrust"]))
+
+
+def test_diagnostics_columns(scenario_file):
+    """The law's diagnostics columns of log.csv: the leader's documented values
+    (docs/log-format.md) and, for the followers, e_E (17) recomputed from the logged R_c
+    and attitude quaternions by an independent route, e_E = v / (2w) for q_E = q_c* q."""
+    run = vtol.run_scenario(scenario_file("paper_formation"), dataframe=False)
+    c = run.columns
+    lead = c["agent"] == 0
+    for a, b in zip("wxyz", "wxyz"):
+        np.testing.assert_array_equal(c[f"rc_q_{a}"][lead], c[f"q_{b}"][lead])
+    for name in ("e_e_x", "e_e_y", "e_e_z", "lyap_v_p", "lyap_v_r", "heading_ref", "heading_switches"):
+        assert np.all(c[name][lead] == 0), name
+    assert c["heading_ref"].dtype.kind == "u" and c["heading_switches"].dtype.kind == "u"
+    fol = ~lead
+    assert fol.sum() == 3 * lead.sum()
+    qc = np.stack([c[f"rc_q_{k}"][fol] for k in "wxyz"], axis=1)
+    q = np.stack([c[f"q_{k}"][fol] for k in "wxyz"], axis=1)
+    # q_E = conj(q_c) * q (Hamilton product).
+    w1, v1 = qc[:, 0], -qc[:, 1:]
+    w2, v2 = q[:, 0], q[:, 1:]
+    w = w1 * w2 - np.sum(v1 * v2, axis=1)
+    v = w1[:, None] * v2 + w2[:, None] * v1 + np.cross(v1, v2)
+    e_e = np.stack([c[f"e_e_{k}"][fol] for k in "xyz"], axis=1)
+    # Unit quaternions with a few ulps of conversion error and w near 1: 1e-12 is wide.
+    assert np.all(w > 0.1)
+    np.testing.assert_allclose(e_e, v / (2 * w[:, None]), rtol=0, atol=1e-12)
+    assert np.all(c["lyap_v_p"][fol] >= 0) and np.all(c["lyap_v_r"][fol] >= 0)

@@ -36,11 +36,31 @@ pub struct LogRow {
     pub rate_error: [f64; 3],
     /// Whether Remark 4's heading fallback was active for this evaluation.
     pub heading_fallback: bool,
+    /// The intermediate attitude `R_c` (5)–(7) of this evaluation as a unit quaternion
+    /// `(w, x, y, z)`, `w ≥ 0` (leader: its own attitude `R_0`).
+    pub commanded_attitude: [f64; 4],
+    /// `e_E` (17) of `E = R_cᵀ R` (leader: 0).
+    pub e_e: [f64; 3],
+    /// `V_p` (14) (leader: 0).
+    pub v_p: f64,
+    /// `V_R` (19) (leader: 0).
+    pub v_r: f64,
+    /// Slack of the lower thrust bound (21), `f − (f_d − m(k1 + k2))`, N, with `f_d` the
+    /// leader's thrust at this evaluation (the per-step quantity whose minimum is the
+    /// summary's `min_thrust_margin_n`). Leader: `f_d − (f_d − m(k1 + k2))`.
+    pub thrust_margin: f64,
+    /// Index of the active hybrid-heading reference in
+    /// [`vtol_control::HeadingReference::ALL`] (0 = `b1d`; leader: 0).
+    pub heading_reference: u8,
+    /// Hybrid-heading jumps since the start (leader: 0).
+    pub heading_switches: u32,
 }
 
 /// Column names of the CSV log, units in the names. The first 31 are the Section V-A/V-B
-/// columns of earlier versions (same values, same text); the attitude quaternion follows.
-pub const CSV_HEADER: [&str; 35] = [
+/// columns of earlier versions (same values, same text); the attitude quaternion follows,
+/// then the law's diagnostics (`R_c`, `e_E`, `V_p`, `V_R`, the margin of (21), the hybrid
+/// heading state).
+pub const CSV_HEADER: [&str; 47] = [
     "t_s",
     "agent",
     "p_x_m",
@@ -76,6 +96,18 @@ pub const CSV_HEADER: [&str; 35] = [
     "q_x",
     "q_y",
     "q_z",
+    "rc_q_w",
+    "rc_q_x",
+    "rc_q_y",
+    "rc_q_z",
+    "e_e_x",
+    "e_e_y",
+    "e_e_z",
+    "lyap_v_p",
+    "lyap_v_r",
+    "f_margin_21_n",
+    "heading_ref",
+    "heading_switches",
 ];
 
 /// Index of the first column that is a plain number in every row (all but `agent` and
@@ -83,6 +115,12 @@ pub const CSV_HEADER: [&str; 35] = [
 const AGENT_COL: usize = 1;
 /// Index of `heading_fallback`.
 const FALLBACK_COL: usize = 30;
+/// Index of `rc_q_w`, the first diagnostics column.
+const RC_COL: usize = 35;
+/// Index of `heading_ref`.
+const HEADING_REF_COL: usize = 45;
+/// Index of `heading_switches`.
+const HEADING_SWITCHES_COL: usize = 46;
 
 fn norm(a: &[f64; 3]) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
@@ -101,6 +139,14 @@ pub fn quaternion_of_euler(euler: &[f64; 3]) -> [f64; 4] {
         cr * sp * cy + sr * cp * sy,
         cr * cp * sy - sr * sp * cy,
     ];
+    if q[0] < 0.0 { q.map(|c| -c) } else { q }
+}
+
+/// The unit quaternion `(w, x, y, z)` with `w ≥ 0` of a rotation matrix (body → inertial,
+/// Hamilton convention, as [`quaternion_of_euler`]).
+pub fn quaternion_of_rotation(r: &nalgebra::Rotation3<f64>) -> [f64; 4] {
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(r);
+    let q = [q.w, q.i, q.j, q.k];
     if q[0] < 0.0 { q.map(|c| -c) } else { q }
 }
 
@@ -203,6 +249,16 @@ impl Log {
             }
             cells.push(u8::from(r.heading_fallback).to_string());
             cells.extend(q.iter().map(f64::to_string));
+            for x in
+                r.commanded_attitude
+                    .iter()
+                    .chain(&r.e_e)
+                    .chain([&r.v_p, &r.v_r, &r.thrust_margin])
+            {
+                cells.push(x.to_string());
+            }
+            cells.push(r.heading_reference.to_string());
+            cells.push(r.heading_switches.to_string());
             let _ = w.write_record(&cells);
         }
         let bytes = w.into_inner().unwrap_or_default();
@@ -291,8 +347,23 @@ impl Log {
                     ),
                 ));
             }
-            // Checked above: a small non-negative whole number.
+            let heading_ref = x[HEADING_REF_COL];
+            if !(heading_ref >= 0.0 && heading_ref.fract() == 0.0 && heading_ref < 6.0) {
+                return Err(bad(
+                    lineno,
+                    format!("column `heading_ref`: `{heading_ref}` is not an index 0…5"),
+                ));
+            }
+            let switches = x[HEADING_SWITCHES_COL];
+            if !(switches >= 0.0 && switches.fract() == 0.0 && switches <= f64::from(u32::MAX)) {
+                return Err(bad(
+                    lineno,
+                    format!("column `heading_switches`: `{switches}` is not a count"),
+                ));
+            }
+            // Checked above: small non-negative whole numbers.
             let agent = agent as usize;
+            let (heading_ref, switches) = (heading_ref as u8, switches as u32);
             agents = agents.max(agent + 1);
             let a3 = |i: usize| [x[i], x[i + 1], x[i + 2]];
             rows.push(LogRow {
@@ -309,6 +380,13 @@ impl Log {
                 velocity_error: a3(23),
                 rate_error: a3(26),
                 heading_fallback: x[FALLBACK_COL] != 0.0,
+                commanded_attitude: [x[RC_COL], x[RC_COL + 1], x[RC_COL + 2], x[RC_COL + 3]],
+                e_e: a3(RC_COL + 4),
+                v_p: x[RC_COL + 7],
+                v_r: x[RC_COL + 8],
+                thrust_margin: x[RC_COL + 9],
+                heading_reference: heading_ref,
+                heading_switches: switches,
             });
         }
         if agents == 0 || rows.len() % agents != 0 {
@@ -354,6 +432,13 @@ mod tests {
                 position_error: [0.1 + 0.2, 0.0, -0.0],
                 attitude_error_deg: 149.999_999_999_9,
                 heading_fallback: k == 1,
+                commanded_attitude: quaternion_of_euler(&[0.3, -0.1, 2.0]),
+                e_e: [1e-17, -0.25, 0.5],
+                v_p: 12.5 + f64::from(k),
+                v_r: 1.0 / 7.0,
+                thrust_margin: -0.1,
+                heading_reference: 5,
+                heading_switches: u32::MAX - k,
                 ..LogRow::default()
             });
         }
@@ -432,5 +517,56 @@ mod tests {
             .collect();
         let e = Log::from_csv(&short, "log.csv").unwrap_err().to_string();
         assert!(e.contains("3 fields"), "{e}");
+    }
+
+    #[test]
+    fn heading_columns_must_be_whole_numbers_in_range() {
+        let good = sample_log().to_csv();
+        let mut kept = 0;
+        for (col, bad, name) in [
+            (HEADING_REF_COL, "6", "heading_ref"),
+            (HEADING_REF_COL, "1.5", "heading_ref"),
+            (HEADING_REF_COL, "-1", "heading_ref"),
+            (HEADING_SWITCHES_COL, "4294967296", "heading_switches"),
+            (HEADING_SWITCHES_COL, "0.5", "heading_switches"),
+        ] {
+            let text: String = good
+                .lines()
+                .enumerate()
+                .map(|(k, l)| {
+                    if k == 2 {
+                        let mut c: Vec<&str> = l.split(',').collect();
+                        c[col] = bad;
+                        c.join(",") + "\n"
+                    } else {
+                        format!("{l}\n")
+                    }
+                })
+                .collect();
+            let e = Log::from_csv(&text, "log.csv").unwrap_err().to_string();
+            assert!(e.contains(name) && e.contains(bad), "{e}");
+            kept += 1;
+        }
+        assert_eq!(kept, 5);
+    }
+
+    #[test]
+    fn rotation_quaternion_agrees_with_the_euler_one() {
+        // Two independent routes to the same unit quaternion (Shepperd's method in
+        // nalgebra against the half-angle products of (8)); both are O(1) arithmetic on
+        // unit-size numbers, so 1e-14 leaves a few ulps of headroom.
+        let mut kept = 0;
+        for &(phi, theta, psi) in &[(0.1, -0.2, 3.0), (-1.2, 0.7, -2.9), (3.1, 0.0, -3.1)] {
+            let a = quaternion_of_rotation(&vtol_so3::from_euler(phi, theta, psi));
+            let b = quaternion_of_euler(&[phi, theta, psi]);
+            let d = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            assert!(a[0] >= 0.0 && d < 1e-14, "{a:?} {b:?}");
+            kept += 1;
+        }
+        assert_eq!(kept, 3);
     }
 }

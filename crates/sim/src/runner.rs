@@ -9,11 +9,12 @@
 use std::time::Instant;
 
 use nalgebra::Vector3;
+use vtol_control::HeadingReference;
 use vtol_dynamics::VehicleState;
 use vtol_formation::Formation;
 
 use crate::error::RunError;
-use crate::log::{Log, LogRow};
+use crate::log::{Log, LogRow, quaternion_of_euler, quaternion_of_rotation};
 use crate::scenario::Scenario;
 use crate::setup::build;
 use crate::summary::{StepExtrema, Summary, SummaryContext, first_non_finite, summarise};
@@ -45,21 +46,35 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
 }
 
 /// One log row per agent at the formation's current time, from the state snapshot taken
-/// at that time and the control outputs evaluated there.
-fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>], t: f64) {
+/// at that time and the control outputs evaluated there. The diagnostics columns (`R_c`,
+/// `e_E`, `V_p`, `V_R`, heading state) are the recorded evaluation's
+/// ([`Formation::output`]); the margin of (21) is `f − (f_d − band)`, `band = m(k1 + k2)`.
+/// Allocation-free. Fails only where [`Formation::output`] does.
+fn record(
+    log: &mut Log,
+    formation: &Formation<f64>,
+    states: &[VehicleState<f64>],
+    t: f64,
+    band: f64,
+) -> Result<(), RunError> {
     let Some(leader) = states.first() else {
-        return;
+        return Ok(());
     };
     let li = formation.leader_inputs();
+    let f_d = li.thrust;
+    let euler = arr(&vtol_so3::to_euler(&leader.attitude));
     log.push(LogRow {
         t,
         agent: 0,
         p: arr(&leader.position),
         v: arr(&leader.velocity),
-        euler: arr(&vtol_so3::to_euler(&leader.attitude)),
+        euler,
         omega: arr(&leader.angular_velocity),
         thrust: li.thrust,
         torque: arr(&li.torque),
+        // The leader flies its own reference: R_c = R_0, the same numbers as `q_*`.
+        commanded_attitude: quaternion_of_euler(&euler),
+        thrust_margin: li.thrust - (f_d - band),
         ..LogRow::default()
     });
     let offsets = formation.offsets();
@@ -71,6 +86,26 @@ fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>
     {
         let agent = i + 1;
         let d = offsets.get(agent).copied().unwrap_or_else(Vector3::zeros);
+        let diag = match formation.output(agent) {
+            Some(Ok(o)) => o.diagnostics,
+            Some(Err(e)) => {
+                return Err(RunError::Step {
+                    time_s: t,
+                    reason: e.to_string(),
+                });
+            }
+            None => {
+                return Err(RunError::Step {
+                    time_s: t,
+                    reason: format!("follower {agent} has no recorded evaluation"),
+                });
+            }
+        };
+        let heading_reference = HeadingReference::ALL
+            .iter()
+            .position(|h| *h == diag.heading.active)
+            .and_then(|k| u8::try_from(k).ok())
+            .unwrap_or(0);
         // E = R_0ᵀ R_i; e_ω = ω_i − Eᵀ ω_0 (body-frame rate error, as in (4b)).
         let e = leader.attitude.inverse() * state.attitude;
         log.push(LogRow {
@@ -87,8 +122,16 @@ fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>
             velocity_error: arr(&(state.velocity - leader.velocity)),
             rate_error: arr(&(state.angular_velocity - e.inverse() * leader.angular_velocity)),
             heading_fallback: out.heading_fallback,
+            commanded_attitude: quaternion_of_rotation(&diag.intermediate_attitude),
+            e_e: arr(&diag.e_e),
+            v_p: diag.v_p,
+            v_r: diag.v_r,
+            thrust_margin: out.inputs.thrust - (f_d - band),
+            heading_reference,
+            heading_switches: diag.heading.switches,
         });
     }
+    Ok(())
 }
 
 /// Copies the formation's fault state into the summary: each follower's orphan time and
@@ -159,7 +202,7 @@ pub fn simulate(
             if k == steps {
                 // The states at t_N are final; keep the last recorded outputs for row N.
                 if log_now {
-                    record(&mut log, &formation, &snapshot, t);
+                    record(&mut log, &formation, &snapshot, t, band)?;
                 }
                 break;
             }
@@ -180,7 +223,7 @@ pub fn simulate(
             );
         }
         if log_now {
-            record(&mut log, &formation, &snapshot, t);
+            record(&mut log, &formation, &snapshot, t, band)?;
         }
         if k % report_every == 0 {
             let p = Progress {

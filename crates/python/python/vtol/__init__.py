@@ -108,7 +108,8 @@ _CSV_ORDER = (
     "omega_x_rad_s omega_y_rad_s omega_z_rad_s f_n tau_x_n_m tau_y_n_m tau_z_n_m "
     "e_p_x_m e_p_y_m e_p_z_m e_p_norm_m e_att_deg e_v_x_m_s e_v_y_m_s e_v_z_m_s "
     "e_omega_x_rad_s e_omega_y_rad_s e_omega_z_rad_s e_omega_norm_rad_s heading_fallback "
-    "q_w q_x q_y q_z"
+    "q_w q_x q_y q_z rc_q_w rc_q_x rc_q_y rc_q_z e_e_x e_e_y e_e_z lyap_v_p lyap_v_r "
+    "f_margin_21_n heading_ref heading_switches"
 ).split()
 
 
