@@ -140,6 +140,27 @@ impl<T: RealField + Copy> Controller<T> {
     /// A controller for a vehicle `params` tracking a reference whose thrust stays above
     /// `f_min` (Assumption 1). Refuses non-positive or non-finite gains and gains violating
     /// Theorem 1's `f_min − m(k1 + k2) > 0`.
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidGain`] for a gain that is not finite and `> 0`,
+    /// [`ControlError::InvalidThrustBound`] for a non-finite `f_min`,
+    /// [`ControlError::ThrustCondition`] when `f_min ≤ m(k1 + k2)`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{ControlError, Controller, Gains};
+    /// use vtol_dynamics::VehicleParams;
+    ///
+    /// let params = VehicleParams::<f64>::paper(); // m = 4.34 kg
+    /// // Section V: k1 = 5, k2 = 3, so Theorem 1 needs f_min > 4.34 × 8 = 34.72 N.
+    /// let law = Controller::new(params, Gains::paper(), 43.0)?;
+    /// assert_eq!(law.f_min(), 43.0);
+    /// assert!(matches!(
+    ///     Controller::new(params, Gains::paper(), 30.0),
+    ///     Err(ControlError::ThrustCondition { .. })
+    /// ));
+    /// # Ok::<(), ControlError>(())
+    /// ```
     pub fn new(params: VehicleParams<T>, gains: Gains<T>, f_min: T) -> Result<Self, ControlError> {
         gains.validate()?;
         if !f_min.is_finite() {
@@ -168,6 +189,25 @@ impl<T: RealField + Copy> Controller<T> {
     /// [`AttitudeGains`] for the Lyapunov argument) instead of the scalar `α1`, `α2`.
     /// [`Controller::gains`] then reports `α1 = ᾱ1 = min_i α1,i` and `α2 = min_i α2,i`.
     /// Errors as [`AttitudeGains::validate_for`].
+    ///
+    /// # Errors
+    /// As [`AttitudeGains::validate_for`].
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{AttitudeGains, Controller, Gains};
+    /// use vtol_dynamics::VehicleParams;
+    /// use vtol_so3::Vector3;
+    ///
+    /// let law = Controller::set_point(VehicleParams::<f64>::paper(), Gains::paper())?
+    ///     .with_attitude_gains(AttitudeGains {
+    ///         alpha1: Vector3::new(0.5, 0.8, 1.0),
+    ///         alpha2: Vector3::new(0.5, 0.5, 0.7),
+    ///     })?;
+    /// // The scalar view reports the smallest entries.
+    /// assert_eq!((law.gains().alpha1, law.gains().alpha2), (0.5, 0.5));
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn with_attitude_gains(self, attitude: AttitudeGains<T>) -> Result<Self, ControlError> {
         attitude.validate_for(&self.params)?;
         let a1 = attitude.alpha1_min();
@@ -186,6 +226,21 @@ impl<T: RealField + Copy> Controller<T> {
     /// This controller with the heading chosen by `mode` near the Remark 4 singularity
     /// (default [`HeadingMode::Blend`]); refuses invalid hybrid parameters
     /// ([`ControlError::InvalidHeadingMode`]).
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidHeadingMode`] when [`crate::HybridHeading::validate`] refuses `mode`'s
+    /// parameters.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{Controller, Gains, HeadingMode, HybridHeading};
+    /// use vtol_dynamics::VehicleParams;
+    ///
+    /// let law = Controller::set_point(VehicleParams::<f64>::paper(), Gains::paper())?
+    ///     .with_heading(HeadingMode::Hybrid(HybridHeading::default()))?;
+    /// assert!(matches!(law.heading_mode(), HeadingMode::Hybrid(_)));
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn with_heading(mut self, mode: HeadingMode<T>) -> Result<Self, ControlError> {
         if let HeadingMode::Hybrid(hybrid) = &mode {
             hybrid.validate()?;
@@ -204,6 +259,30 @@ impl<T: RealField + Copy> Controller<T> {
     /// [`HeadingMode::Blend`]. Pure. Call it once per sample (at the start of an
     /// integration step) and hold the result for the step's evaluations
     /// ([`Controller::evaluate_law_with`]).
+    ///
+    /// # Errors
+    /// [`ControlError::VanishingVirtualControl`] when `‖F‖ ≤ √ε`, or what
+    /// [`crate::HybridHeading::select`] reports.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{Controller, Gains, HeadingMode, HeadingState, HybridHeading, TrackingReference};
+    /// use vtol_dynamics::{VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let law = Controller::set_point(params, Gains::paper())?
+    ///     .with_heading(HeadingMode::Hybrid(HybridHeading::default()))?;
+    /// let target = Vector3::new(0.0, 0.0, -5.0);
+    /// let reference = TrackingReference::set_point(&params, target, Rotation3::identity())?;
+    /// let state = VehicleState::at_rest(Vector3::new(1.0, 0.0, -5.0), Rotation3::identity());
+    /// // Far from the Remark 4 singularity the primary `b1d` stays active.
+    /// let h = law.select_heading(&state, &reference, HeadingState::PRIMARY)?;
+    /// assert_eq!(h, HeadingState::PRIMARY);
+    /// let out = law.evaluate_law_with(&state, &reference, h)?;
+    /// assert_eq!(out, law.evaluate_law(&state, &reference)?);
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn select_heading(
         &self,
         state: &VehicleState<T>,
@@ -236,6 +315,20 @@ impl<T: RealField + Copy> Controller<T> {
     }
 
     /// A controller for set points (Section III-C, Corollary 1): `f_min = m g`.
+    ///
+    /// # Errors
+    /// As [`Controller::new`] with `f_min = m g`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{Controller, Gains};
+    /// use vtol_dynamics::VehicleParams;
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let law = Controller::set_point(params, Gains::paper())?;
+    /// assert_eq!(law.f_min(), params.mass() * params.gravity()); // 43.4 N
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn set_point(params: VehicleParams<T>, gains: Gains<T>) -> Result<Self, ControlError> {
         Self::new(params, gains, params.mass() * params.gravity())
     }
@@ -262,6 +355,23 @@ impl<T: RealField + Copy> Controller<T> {
 
     /// The virtual control `F = k1 σ(e_p) + k2 σ(e_v) + a_ff` (11), `σ(x) = x/√(1 + xᵀx)`,
     /// for a vehicle at `position`, `velocity`: the thrust acceleration of (3) and (9).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{Controller, Gains, TrackingReference};
+    /// use vtol_dynamics::VehicleParams;
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let law = Controller::set_point(params, Gains::paper())?;
+    /// let target = Vector3::new(0.0, 0.0, -5.0);
+    /// let reference = TrackingReference::set_point(&params, target, Rotation3::identity())?;
+    /// // On the set point F = a_ff = g e3 (hover); 1 m to the north, F tilts by k1 σ(e_p).
+    /// assert_eq!(law.virtual_control(&target, &Vector3::zeros(), &reference), Vector3::new(0.0, 0.0, 10.0));
+    /// let f = law.virtual_control(&Vector3::new(1.0, 0.0, -5.0), &Vector3::zeros(), &reference);
+    /// assert!((f.x - 5.0 / 2f64.sqrt()).abs() < 1e-12 && f.z == 10.0);
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn virtual_control(
         &self,
         position: &Vector3<T>,
@@ -296,6 +406,32 @@ impl<T: RealField + Copy> Controller<T> {
     /// `evaluate_law` it reports [`ControlError::NonFinite`] when `V_p` or `V_R` overflow
     /// (`‖e_p‖ ≳ 1e154` m or `‖e_ω‖ ≳ 1e154` rad/s, where the squares overflow while
     /// `σ(e_p)` still saturates and `τ` can stay finite).
+    ///
+    /// # Errors
+    /// Those of [`Controller::evaluate_law`], and [`ControlError::NonFinite`] when `V_p` or
+    /// `V_R` overflow.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{Controller, Gains, TrackingReference};
+    /// use vtol_dynamics::{VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let law = Controller::set_point(params, Gains::paper())?;
+    /// let target = Vector3::new(0.0, 0.0, -5.0);
+    /// let reference = TrackingReference::set_point(&params, target, Rotation3::identity())?;
+    /// // On the set point: hover thrust m g, no torque, both Lyapunov values 0.
+    /// let out = law.evaluate(&VehicleState::at_rest(target, Rotation3::identity()), &reference)?;
+    /// assert!((out.inputs.thrust - 43.4).abs() < 1e-12 && out.inputs.torque.norm() < 1e-12);
+    /// assert!(out.diagnostics.v_p == 0.0 && out.diagnostics.v_r.abs() < 1e-15);
+    /// // Displaced: V_p (14) > 0, and the law part is evaluate_law's, bit for bit.
+    /// let away = VehicleState::at_rest(Vector3::new(1.0, 0.0, -5.0), Rotation3::identity());
+    /// let out = law.evaluate(&away, &reference)?;
+    /// assert!(out.diagnostics.v_p > 0.0);
+    /// assert_eq!(out.inputs, law.evaluate_law(&away, &reference)?.inputs);
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn evaluate(
         &self,
         state: &VehicleState<T>,
@@ -307,6 +443,25 @@ impl<T: RealField + Copy> Controller<T> {
 
     /// [`Controller::evaluate`] with the hybrid heading's logic state `heading` held (see
     /// [`Controller::evaluate_law_with`]).
+    ///
+    /// # Errors
+    /// As [`Controller::evaluate`].
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{Controller, Gains, HeadingState, TrackingReference};
+    /// use vtol_dynamics::{VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let law = Controller::set_point(params, Gains::paper())?;
+    /// let reference = TrackingReference::set_point(&params, Vector3::zeros(), Rotation3::identity())?;
+    /// let state = VehicleState::at_rest(Vector3::new(0.5, 0.0, 0.0), Rotation3::identity());
+    /// let out = law.evaluate_with(&state, &reference, HeadingState::PRIMARY)?;
+    /// assert_eq!(out.diagnostics.heading, HeadingState::PRIMARY);
+    /// assert_eq!(out, law.evaluate(&state, &reference)?);
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn evaluate_with(
         &self,
         state: &VehicleState<T>,
@@ -370,16 +525,36 @@ impl<T: RealField + Copy> Controller<T> {
     /// `E = R_cᵀR`, `e_E` (17); `e_ω = ω − Eᵀω_c`; `τ` (16) with the hat of `e_ω`
     /// (erratum 2) and the vehicle's own gyroscopic term (erratum 7).
     ///
-    /// Errors: [`ControlError::NonFinite`] for a non-finite state or reference or an
-    /// overflowing output, [`ControlError::VanishingVirtualControl`] when `‖F‖ ≤ √ε`,
-    /// [`ControlError::HeadingSingular`] (Remark 4), [`ControlError::OutsideDomain`] when
-    /// `1 + tr E ≤ √ε` (outside Lemma 4's D, with round-off margin).
-    ///
     /// In [`HeadingMode::Hybrid`] this is memoryless: the heading is selected from
     /// [`HeadingState::PRIMARY`] at every call, which keeps `‖b3c × h‖` away from 0 but
     /// loses the hysteresis (and the return to `b1d` in bounded jumps); a caller that can
     /// keep a [`HeadingState`] uses [`Controller::select_heading`] and
     /// [`Controller::evaluate_law_with`].
+    ///
+    /// # Errors
+    /// [`ControlError::NonFinite`] for a non-finite state or reference or an overflowing
+    /// output, [`ControlError::VanishingVirtualControl`] when `‖F‖ ≤ √ε`,
+    /// [`ControlError::HeadingSingular`] (Remark 4), [`ControlError::OutsideDomain`] when
+    /// `1 + tr E ≤ √ε` (outside Lemma 4's D, with round-off margin).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{ControlError, Controller, Gains, TrackingReference};
+    /// use vtol_dynamics::{VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let law = Controller::set_point(params, Gains::paper())?;
+    /// let reference = TrackingReference::set_point(&params, Vector3::zeros(), Rotation3::identity())?;
+    /// let tilted = VehicleState::at_rest(Vector3::zeros(), Rotation3::new(Vector3::new(0.3, 0.0, 0.0)));
+    /// let out = law.evaluate_law(&tilted, &reference)?;
+    /// // The torque (16) rolls the vehicle back: τ_x < 0 for a positive roll.
+    /// assert!(out.inputs.torque.x < 0.0);
+    /// // Upside down is outside Lemma 4's domain D (1 + tr E = 0).
+    /// let flipped = VehicleState::at_rest(Vector3::zeros(), Rotation3::new(Vector3::new(std::f64::consts::PI, 0.0, 0.0)));
+    /// assert!(matches!(law.evaluate_law(&flipped, &reference), Err(ControlError::OutsideDomain { .. })));
+    /// # Ok::<(), ControlError>(())
+    /// ```
     #[inline]
     pub fn evaluate_law(
         &self,
@@ -394,6 +569,9 @@ impl<T: RealField + Copy> Controller<T> {
     /// (from [`Controller::select_heading`]); in [`HeadingMode::Blend`] `heading` is
     /// ignored. With the primary active and `‖b3c × b1d‖ ≥ 0.1` the output is bit for bit
     /// the blend's.
+    ///
+    /// # Errors
+    /// As [`Controller::evaluate_law`].
     #[inline]
     pub fn evaluate_law_with(
         &self,

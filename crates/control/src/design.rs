@@ -73,6 +73,20 @@ fn positive<T: RealField + Copy>(name: &'static str, x: T) -> Result<T, ControlE
 }
 
 /// `(k1, k2) = (ω_p², 2 ζ_p ω_p)` of (11) (see the module docs).
+///
+/// # Errors
+/// [`ControlError::InvalidGain`] (`position_bandwidth`, `position_damping`) for a value
+/// that is not finite and `> 0`.
+///
+/// # Example
+/// ```
+/// // 2 rad/s, ζ = 0.9: k1 = 4, k2 = 3.6.
+/// let (k1, k2) = vtol_control::design::position_gains(2.0_f64, 0.9)?;
+/// assert_eq!(k1, 4.0);
+/// assert!((k2 - 3.6).abs() < 1e-15);
+/// assert!(vtol_control::design::position_gains(0.0_f64, 0.9).is_err());
+/// # Ok::<(), vtol_control::ControlError>(())
+/// ```
 pub fn position_gains<T: RealField + Copy>(
     bandwidth: T,
     damping: T,
@@ -83,6 +97,23 @@ pub fn position_gains<T: RealField + Copy>(
 }
 
 /// `α1,i = 4 J_i ω_i²`, `α2,i = 2 ζ_i ω_i J_i` of (16) (see the module docs).
+///
+/// # Errors
+/// [`ControlError::InvalidGain`] (`attitude_bandwidth`, `attitude_damping`) for an entry
+/// that is not finite and `> 0`; what [`AttitudeGains::validate_for`] refuses.
+///
+/// # Example
+/// ```
+/// use vtol_dynamics::VehicleParams;
+/// use vtol_so3::Vector3;
+///
+/// let params = VehicleParams::<f64>::paper(); // J = diag(0.1, 0.2, 0.3)
+/// let a = vtol_control::design::attitude_gains(&params, &Vector3::repeat(5.0), &Vector3::repeat(1.0))?;
+/// // α1,i = 4 J_i ω², α2,i = 2 ζ ω J_i.
+/// assert!((a.alpha1 - Vector3::new(10.0, 20.0, 30.0)).norm() < 1e-12);
+/// assert!((a.alpha2 - Vector3::new(1.0, 2.0, 3.0)).norm() < 1e-12);
+/// # Ok::<(), vtol_control::ControlError>(())
+/// ```
 pub fn attitude_gains<T: RealField + Copy>(
     params: &VehicleParams<T>,
     bandwidth: &Vector3<T>,
@@ -106,6 +137,24 @@ pub fn attitude_gains<T: RealField + Copy>(
 /// Theorem 1 for `thrust`: `f_min − m(k1 + k2) ≤ 0` ([`ControlError::ThrustCondition`]),
 /// and a vehicle that cannot give the bound (21) `f_d,max + m(k1 + k2)`
 /// ([`ControlError::ThrustUnavailable`]).
+///
+/// # Errors
+/// [`ControlError::InvalidGain`] for a bad target, [`ControlError::ThrustCondition`] and
+/// [`ControlError::ThrustUnavailable`] as above.
+///
+/// # Example
+/// ```
+/// use vtol_control::design::design;
+/// use vtol_control::presets::Preset;
+///
+/// let p = Preset::<f64>::small_quadrotor();
+/// let law = design(&p.params, &Preset::small_quadrotor_spec(), &p.hover_thrust())?;
+/// assert_eq!(law.gains().k1, 4.0);
+/// // 10 rad/s needs m(k1 + k2) = 0.5 × (100 + 18) = 59 N: far above m g (Theorem 1).
+/// let greedy = vtol_control::design::DesignSpec { position_bandwidth: 10.0, ..Preset::small_quadrotor_spec() };
+/// assert!(design(&p.params, &greedy, &p.hover_thrust()).is_err());
+/// # Ok::<(), vtol_control::ControlError>(())
+/// ```
 pub fn design<T: RealField + Copy>(
     params: &VehicleParams<T>,
     spec: &DesignSpec<T>,

@@ -35,6 +35,22 @@ use crate::reference::TrackingReference;
 /// `reference` with the external force `force` (N, inertial frame, on the vehicle; value
 /// and first two time derivatives) on a vehicle of mass `mass` (kg) fed forward:
 /// `a_ff + F_ext/m` and its rates (see the [module docs](self)).
+///
+/// # Example
+/// ```
+/// use vtol_control::{Jet3, TrackingReference, disturbance::with_external_force};
+/// use vtol_dynamics::VehicleParams;
+/// use vtol_so3::{Rotation3, Vector3};
+///
+/// let params = VehicleParams::<f64>::paper();
+/// let r = TrackingReference::set_point(&params, Vector3::zeros(), Rotation3::identity())?;
+/// // A 4.34 N push to the north on 4.34 kg: a_ff gains 1 m/s² along x.
+/// let push = Jet3::new(Vector3::new(4.34, 0.0, 0.0), Vector3::zeros(), Vector3::zeros());
+/// let c = with_external_force(&r, params.mass(), &push);
+/// assert_eq!(c.feedforward, Vector3::new(1.0, 0.0, 10.0));
+/// assert_eq!((c.position, c.heading), (r.position, r.heading));
+/// # Ok::<(), vtol_control::ControlError>(())
+/// ```
 pub fn with_external_force<T: RealField + Copy>(
     reference: &TrackingReference<T>,
     mass: T,
@@ -45,6 +61,20 @@ pub fn with_external_force<T: RealField + Copy>(
 
 /// `reference` with the disturbance acceleration `d = F_ext/m` (m/s², with rates) added
 /// to the feed-forward.
+///
+/// # Example
+/// ```
+/// use vtol_control::{Jet3, TrackingReference, disturbance::with_acceleration};
+/// use vtol_dynamics::VehicleParams;
+/// use vtol_so3::{Rotation3, Vector3};
+///
+/// let params = VehicleParams::<f64>::paper();
+/// let r = TrackingReference::set_point(&params, Vector3::zeros(), Rotation3::identity())?;
+/// let d = Jet3::new(Vector3::new(0.0, -0.5, 0.0), Vector3::new(0.0, 0.1, 0.0), Vector3::zeros());
+/// let c = with_acceleration(&r, &d);
+/// assert_eq!((c.feedforward.y, c.feedforward_dot.y), (-0.5, 0.1));
+/// # Ok::<(), vtol_control::ControlError>(())
+/// ```
 pub fn with_acceleration<T: RealField + Copy>(
     reference: &TrackingReference<T>,
     d: &Jet3<T>,
@@ -70,6 +100,33 @@ impl<T: RealField + Copy> IntegralAction<T> {
     /// (m/s², > 0) for `controller`. Refuses `D` breaking Theorem 1's check
     /// `f_min − m(k1 + k2 + D) > 0` ([`ControlError::ThrustCondition`]) and
     /// `γ ≥ k1 k2` ([`ControlError::IntegralGainTooLarge`]).
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidGain`] for a `γ` or `D` that is not finite and `> 0`, and the two
+    /// above.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{Controller, Gains, TrackingReference, disturbance::IntegralAction};
+    /// use vtol_dynamics::{VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let law = Controller::new(params, Gains::paper(), 43.0)?;
+    /// // γ < k1 k2 = 15 and f_min − m(k1 + k2 + D) = 43 − 4.34 × 9 > 0.
+    /// let ia = IntegralAction::new(&law, 2.0, 1.0)?;
+    /// assert_eq!(ia.bound(), 1.0);
+    /// assert!(IntegralAction::new(&law, 20.0, 1.0).is_err()); // γ ≥ k1 k2
+    /// let reference = TrackingReference::set_point(&params, Vector3::zeros(), Rotation3::identity())?;
+    /// let state = VehicleState::at_rest(Vector3::new(1.0, 0.0, 0.0), Rotation3::identity());
+    /// // ż = γ σ(e_p) points along e_p; a large z saturates d̂ below D.
+    /// assert!(ia.rate(&state, &reference).x > 0.0);
+    /// let d = ia.estimate(&Vector3::new(100.0, 0.0, 0.0), &state, &reference);
+    /// assert!(d.value.x < 1.0 && d.value.x > 0.99);
+    /// let c = ia.compensate(&Vector3::new(100.0, 0.0, 0.0), &state, &reference);
+    /// assert_eq!(c.feedforward, reference.feedforward + d.value);
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn new(controller: &Controller<T>, gain: T, bound: T) -> Result<Self, ControlError> {
         for (name, value) in [("integral_gain", gain), ("integral_bound", bound)] {
             if !(value.is_finite() && value > T::zero()) {
@@ -142,6 +199,20 @@ impl<T: RealField + Copy> IntegralAction<T> {
 /// `u̇ = v̇_d = g e3 − a_ff`, `ü = −ȧ_ff`. `None` when `a_ff` vanishes. Near the
 /// reference this is the drag the vehicle feels; the remaining mismatch (from `R ≠ R_d`,
 /// `v ≠ v_d`) is left to the feedback and the integral action.
+///
+/// # Example
+/// ```
+/// use vtol_control::{TrackingReference, disturbance::drag_feedforward};
+/// use vtol_dynamics::VehicleParams;
+/// use vtol_so3::{Rotation3, Vector3};
+///
+/// let params = VehicleParams::<f64>::paper();
+/// let r = TrackingReference::set_point(&params, Vector3::zeros(), Rotation3::identity())?;
+/// // Hovering in a 2 m/s north wind with drag 0.3 N·s/m on each axis: 0.6 N to the north.
+/// let f = drag_feedforward(&r, 10.0, &Vector3::repeat(0.3), &Vector3::new(2.0, 0.0, 0.0)).unwrap();
+/// assert!((f.value - Vector3::new(0.6, 0.0, 0.0)).norm() < 1e-12);
+/// # Ok::<(), vtol_control::ControlError>(())
+/// ```
 pub fn drag_feedforward<T: RealField + Copy>(
     reference: &TrackingReference<T>,
     gravity: T,

@@ -60,6 +60,21 @@ pub struct FlatOutputs<T: RealField + Copy> {
 
 impl<T: RealField + Copy> FlatOutputs<T> {
     /// Hover at `position` with yaw `yaw` (all derivatives zero).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{FlatOutputs, TrackingReference};
+    /// use vtol_dynamics::VehicleParams;
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let p = Vector3::new(0.0, 0.0, -2.0);
+    /// let flat = FlatOutputs::hover(p, 0.0);
+    /// // Hovering with zero yaw is the set point of Section III-C.
+    /// let from_flat = TrackingReference::from_flat(&params, &flat)?;
+    /// assert_eq!(from_flat, TrackingReference::set_point(&params, p, Rotation3::identity())?);
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn hover(position: Vector3<T>, yaw: T) -> Self {
         let z = Vector3::zeros();
         Self {
@@ -93,9 +108,34 @@ impl<T: RealField + Copy> TrackingReference<T> {
     /// `a_ff = g e3 − ẍ_d`, `ȧ_ff = −x⃛_d`, `ä_ff = −x⁗_d`, and the heading `b1d` from the
     /// yaw, projected orthogonally to `b3d = a_ff/‖a_ff‖`.
     ///
-    /// Errors: [`ControlError::NonFinite`] for a non-finite entry,
+    /// # Errors
+    /// [`ControlError::NonFinite`] for a non-finite entry,
     /// [`ControlError::DegenerateFlatOutputs`] in free fall (`‖a_ff‖ ≤ √ε`) or when the yaw
     /// direction is parallel to `b3d` (`‖b3d × c‖ ≤ √ε`).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{ControlError, FlatOutputs, TrackingReference};
+    /// use vtol_dynamics::VehicleParams;
+    /// use vtol_so3::Vector3;
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// // Accelerating north at 1 m/s² with the nose east (yaw 90°): a_ff = g e3 − ẍ_d.
+    /// let flat = FlatOutputs {
+    ///     acceleration: Vector3::new(1.0, 0.0, 0.0),
+    ///     ..FlatOutputs::hover(Vector3::zeros(), std::f64::consts::FRAC_PI_2)
+    /// };
+    /// let r = TrackingReference::from_flat(&params, &flat)?;
+    /// assert_eq!(r.feedforward, Vector3::new(-1.0, 0.0, 10.0));
+    /// assert!(r.heading.y > 0.99 && r.heading.dot(&r.feedforward).abs() < 1e-12);
+    /// // Free fall (ẍ_d = g e3) has no thrust direction.
+    /// let falling = FlatOutputs { acceleration: Vector3::new(0.0, 0.0, 10.0), ..flat };
+    /// assert!(matches!(
+    ///     TrackingReference::from_flat(&params, &falling),
+    ///     Err(ControlError::DegenerateFlatOutputs { .. })
+    /// ));
+    /// # Ok::<(), ControlError>(())
+    /// ```
     pub fn from_flat(
         params: &VehicleParams<T>,
         flat: &FlatOutputs<T>,

@@ -23,6 +23,15 @@ pub struct Gains<T: RealField + Copy> {
 
 impl<T: RealField + Copy> Gains<T> {
     /// The paper's Section V gains: `k1 = 5, k2 = 3, α1 = α2 = 0.5`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::Gains;
+    ///
+    /// let g = Gains::<f64>::paper();
+    /// assert_eq!((g.k1, g.k2, g.alpha1, g.alpha2), (5.0, 3.0, 0.5, 0.5));
+    /// assert!(g.validate().is_ok());
+    /// ```
     pub fn paper() -> Self {
         let c = |x: f64| nalgebra::convert::<f64, T>(x);
         Self {
@@ -34,6 +43,18 @@ impl<T: RealField + Copy> Gains<T> {
     }
 
     /// Checks that every gain is finite and `> 0`, naming the first that is not.
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidGain`] naming the first gain (`k1`, `k2`, `alpha1`, `alpha2`)
+    /// that is not finite and `> 0`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{ControlError, Gains};
+    ///
+    /// let g = Gains { k2: -1.0, ..Gains::<f64>::paper() };
+    /// assert!(matches!(g.validate(), Err(ControlError::InvalidGain { name: "k2", .. })));
+    /// ```
     pub fn validate(&self) -> Result<(), ControlError> {
         for (name, value) in [
             ("k1", self.k1),
@@ -79,6 +100,16 @@ pub struct AttitudeGains<T: RealField + Copy> {
 
 impl<T: RealField + Copy> AttitudeGains<T> {
     /// Equal gains on every axis (the paper's scalar `α1`, `α2`).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::AttitudeGains;
+    /// use vtol_so3::Vector3;
+    ///
+    /// let a = AttitudeGains::isotropic(0.5, 0.25);
+    /// assert_eq!((a.alpha1, a.alpha2), (Vector3::repeat(0.5), Vector3::repeat(0.25)));
+    /// assert_eq!(a.alpha1_min(), 0.5);
+    /// ```
     pub fn isotropic(alpha1: T, alpha2: T) -> Self {
         Self {
             alpha1: Vector3::repeat(alpha1),
@@ -89,6 +120,25 @@ impl<T: RealField + Copy> AttitudeGains<T> {
     /// Checks that every entry is finite and `> 0` (naming `alpha1[i]`/`alpha2[i]` as
     /// `alpha1`/`alpha2`) and that `A1` commutes with the inertia `J`, as the Lyapunov
     /// argument needs ([`ControlError::NonCommutingAttitudeGains`] otherwise).
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidGain`] for an entry that is not finite and `> 0`,
+    /// [`ControlError::NonCommutingAttitudeGains`] when `A1` does not commute with `J`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::AttitudeGains;
+    /// use vtol_dynamics::VehicleParams;
+    /// use vtol_so3::{Matrix3, Vector3};
+    ///
+    /// let diagonal = VehicleParams::<f64>::paper();
+    /// let a = AttitudeGains { alpha1: Vector3::new(0.5, 1.0, 1.0), alpha2: Vector3::repeat(0.5) };
+    /// assert!(a.validate_for(&diagonal).is_ok());
+    /// // A product of inertia J_xy couples x and y: their α1 must then be equal.
+    /// let j = Matrix3::new(0.1, 0.01, 0.0, 0.01, 0.2, 0.0, 0.0, 0.0, 0.3);
+    /// let coupled = VehicleParams::new(4.34, j, 10.0).unwrap();
+    /// assert!(a.validate_for(&coupled).is_err());
+    /// ```
     pub fn validate_for(&self, params: &VehicleParams<T>) -> Result<(), ControlError> {
         for (name, v) in [("alpha1", &self.alpha1), ("alpha2", &self.alpha2)] {
             for value in v.iter() {

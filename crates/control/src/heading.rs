@@ -186,6 +186,18 @@ pub enum HeadingMode<T: RealField + Copy> {
 impl<T: RealField + Copy> HybridHeading<T> {
     /// Checks `s0 < s_lo < s_hi ≤ 1/√2`, `δ > 0` and `w > 1 + 2δ` (all finite);
     /// [`ControlError::InvalidHeadingMode`] names the field otherwise.
+    ///
+    /// # Errors
+    /// [`ControlError::InvalidHeadingMode`] naming the first field out of range.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::HybridHeading;
+    ///
+    /// assert!(HybridHeading::<f64>::default().validate().is_ok());
+    /// let bad = HybridHeading { switch_below: 0.6, ..HybridHeading::<f64>::default() }; // s_lo > s_hi
+    /// assert!(bad.validate().is_err());
+    /// ```
     pub fn validate(&self) -> Result<(), ControlError> {
         let (lo, hi) = (to_f64(self.switch_below), to_f64(self.admit_above));
         let (delta, w) = (to_f64(self.hysteresis), to_f64(self.return_weight));
@@ -220,9 +232,27 @@ impl<T: RealField + Copy> HybridHeading<T> {
     /// (values only). Pure: the same inputs give the same state. See the
     /// [module docs](self) for the rule.
     ///
-    /// Errors: [`ControlError::HeadingSingular`] when the candidates are needed and
+    /// # Errors
+    /// [`ControlError::HeadingSingular`] when the candidates are needed and
     /// `‖a_ff × b1d‖ ≤ √ε` (no secondary frame), or when no admissible candidate exists
     /// (only for a non-unit or non-finite `b3c`).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{HeadingReference, HeadingState, HybridHeading};
+    /// use vtol_so3::{Matrix3, Vector3};
+    ///
+    /// let h = HybridHeading::<f64>::default();
+    /// let (b1d, a_ff, r) = (Vector3::x(), Vector3::new(0.0, 0.0, 10.0), Matrix3::identity());
+    /// // Thrust axis straight down: b1d is far from it and stays.
+    /// let s = h.select(HeadingState::PRIMARY, &Vector3::z(), &r, &b1d, &a_ff)?;
+    /// assert_eq!(s, HeadingState::PRIMARY);
+    /// // Thrust axis along b1d (margin 0 < s_lo): the state jumps to another reference.
+    /// let s = h.select(HeadingState::PRIMARY, &Vector3::x(), &r, &b1d, &a_ff)?;
+    /// assert_ne!(s.active, HeadingReference::B1d);
+    /// assert_eq!(s.switches, 1);
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn select(
         &self,
         prev: HeadingState,
@@ -310,6 +340,14 @@ impl<T: RealField + Copy> HybridHeading<T> {
 }
 
 /// `‖b3c × h‖`, the separation of a heading from the thrust axis.
+///
+/// # Example
+/// ```
+/// use vtol_so3::Vector3;
+///
+/// assert_eq!(vtol_control::heading::margin(&Vector3::<f64>::z(), &Vector3::x()), 1.0);
+/// assert_eq!(vtol_control::heading::margin(&Vector3::<f64>::x(), &Vector3::x()), 0.0);
+/// ```
 pub fn margin<T: RealField + Copy>(b3c: &Vector3<T>, h: &Vector3<T>) -> T {
     b3c.cross(h).norm()
 }

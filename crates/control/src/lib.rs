@@ -15,6 +15,28 @@
 //!
 //! `no_std`: disable the default `std` feature and enable `libm`.
 //!
+//! # Typical use
+//! A follower 1 m north of a leader hovering at 10 m altitude (z down):
+//!
+//! ```
+//! use vtol_control::{Controller, Gains, TrackingReference};
+//! use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState};
+//! use vtol_so3::{Rotation3, Vector3};
+//!
+//! let params = VehicleParams::<f64>::paper(); // 4.34 kg, g = 10 m/s²
+//! // Assumption 1 and Theorem 1: f_min = 43 N > m(k1 + k2) = 34.72 N.
+//! let law = Controller::new(params, Gains::paper(), 43.0)?;
+//! let leader = VehicleState::at_rest(Vector3::new(0.0, 0.0, -10.0), Rotation3::identity());
+//! let hover = LeaderInputs { thrust: 43.4, thrust_dot: 0.0, thrust_ddot: 0.0, torque: Vector3::zeros() };
+//! let reference = TrackingReference::from_leader(&params, &leader, &hover);
+//! let me = VehicleState::at_rest(Vector3::new(1.0, 0.0, -10.0), Rotation3::identity());
+//! let out = law.evaluate(&me, &reference)?; // (f, τ) of (12), (16) and the diagnostics
+//! assert!(out.inputs.thrust > 0.0 && out.diagnostics.v_p > 0.0);
+//! // The per-step path: the same law without the diagnostics.
+//! assert_eq!(law.evaluate_law(&me, &reference)?.inputs, out.inputs);
+//! # Ok::<(), vtol_control::ControlError>(())
+//! ```
+//!
 //! Paper: X. Peng, K. Guo, Z. Geng, "Full State Tracking and Formation Control for
 //! Under-Actuated VTOL UAVs", *IEEE Access* 7 (2019), DOI
 //! [10.1109/ACCESS.2018.2889370](https://doi.org/10.1109/ACCESS.2018.2889370).

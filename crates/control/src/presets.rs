@@ -28,6 +28,14 @@ fn c<T: RealField + Copy>(x: f64) -> T {
 impl<T: RealField + Copy> Preset<T> {
     /// The paper's Section V vehicle and gains (4.34 kg, `k1 = 5, k2 = 3, α1 = α2 = 0.5`);
     /// no thrust limit is stated, twice the weight is assumed.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::presets::Preset;
+    ///
+    /// let p = Preset::<f64>::paper();
+    /// assert_eq!((p.params.mass(), p.gains.k1, p.max_thrust), (4.34, 5.0, 2.0 * 43.4));
+    /// ```
     pub fn paper() -> Self {
         let gains = Gains::paper();
         Self {
@@ -42,6 +50,16 @@ impl<T: RealField + Copy> Preset<T> {
     /// weight 2), designed with [`crate::design`]: position 2 rad/s, `ζ = 0.9`
     /// (`k1 = 4`, `k2 = 3.6`, `m(k1+k2) = 3.8 N < m g = 4.9 N`); attitude 20, 20, 8 rad/s
     /// with `ζ = 0.8, 0.8, 0.9` (`α1 = (4, 4, 1.152)`, `α2 = (0.08, 0.08, 0.0648)`).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::presets::Preset;
+    ///
+    /// let p = Preset::<f64>::small_quadrotor();
+    /// assert_eq!(p.params.mass(), 0.5);
+    /// // Theorem 1 holds for a hover with margin: m(k1 + k2) = 3.8 N < m g = 4.905 N.
+    /// assert!(p.params.mass() * (p.gains.k1 + p.gains.k2) < p.params.mass() * p.params.gravity());
+    /// ```
     pub fn small_quadrotor() -> Self {
         let j = Matrix3::from_diagonal(&Vector3::new(c(2.5e-3), c(2.5e-3), c(4.5e-3)));
         let params = VehicleParams::new(c(0.5), j, c(9.81)).expect("valid parameters");
@@ -64,6 +82,14 @@ impl<T: RealField + Copy> Preset<T> {
     }
 
     /// The design targets of [`Preset::small_quadrotor`].
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::presets::Preset;
+    ///
+    /// let spec = Preset::<f64>::small_quadrotor_spec();
+    /// assert_eq!((spec.position_bandwidth, spec.position_damping), (2.0, 0.9));
+    /// ```
     pub fn small_quadrotor_spec() -> DesignSpec<T> {
         DesignSpec {
             position_bandwidth: c(2.0),
@@ -75,11 +101,35 @@ impl<T: RealField + Copy> Preset<T> {
 
     /// The controller for a reference whose thrust stays above `f_min` (Assumption 1;
     /// `m g` for a hover), with the per-axis gains.
+    ///
+    /// # Errors
+    /// As [`Controller::new`] and [`Controller::with_attitude_gains`].
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::presets::Preset;
+    ///
+    /// let p = Preset::<f64>::small_quadrotor();
+    /// let law = p.controller(p.params.mass() * p.params.gravity())?;
+    /// assert_eq!(law.attitude_gains(), &p.attitude);
+    /// assert!(p.controller(1.0).is_err()); // f_min below m(k1 + k2)
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn controller(&self, f_min: T) -> Result<Controller<T>, ControlError> {
         Controller::new(self.params, self.gains, f_min)?.with_attitude_gains(self.attitude)
     }
 
     /// The thrust range for a hover: `f_d = m g`, up to [`Preset::max_thrust`].
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::presets::Preset;
+    ///
+    /// let p = Preset::<f64>::paper();
+    /// let t = p.hover_thrust();
+    /// let hover = p.params.mass() * p.params.gravity();
+    /// assert_eq!((t.reference_min, t.reference_max, t.vehicle_max), (hover, hover, p.max_thrust));
+    /// ```
     pub fn hover_thrust(&self) -> ThrustRange<T> {
         let w = self.params.mass() * self.params.gravity();
         ThrustRange {

@@ -41,6 +41,24 @@ impl<T: RealField + Copy> TrackingReference<T> {
     /// `(R_d x)˙ = R_d ω̂_d x`, `(R_d x)¨ = R_d (ω̂_d² + (ω̇_d)^∧) x`;
     /// `ȧ_ff = (ḟ_d/m) R_d e3 + (f_d/m) (R_d e3)˙`,
     /// `ä_ff = (f̈_d/m) R_d e3 + 2 (ḟ_d/m) (R_d e3)˙ + (f_d/m) (R_d e3)¨`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::TrackingReference;
+    /// use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// // A leader at rest at 10 m altitude (z down) with a 1° yaw, hover thrust m g.
+    /// let yaw = Rotation3::from_axis_angle(&Vector3::z_axis(), 1f64.to_radians());
+    /// let leader = VehicleState::at_rest(Vector3::new(0.0, 0.0, -10.0), yaw);
+    /// let inputs = LeaderInputs { thrust: 43.4, thrust_dot: 0.0, thrust_ddot: 0.0, torque: Vector3::zeros() };
+    /// let r = TrackingReference::from_leader(&params, &leader, &inputs);
+    /// // a_ff = (f_d/m) R_d e3 = g e3, b1d = R_d e1.
+    /// assert!((r.feedforward - Vector3::new(0.0, 0.0, 10.0)).norm() < 1e-12);
+    /// assert_eq!(r.heading, yaw * Vector3::x());
+    /// assert_eq!((r.feedforward_dot, r.heading_dot), (Vector3::zeros(), Vector3::zeros()));
+    /// ```
     pub fn from_leader(
         params: &VehicleParams<T>,
         leader: &VehicleState<T>,
@@ -76,6 +94,28 @@ impl<T: RealField + Copy> TrackingReference<T> {
     /// A constant set point (Section III-C, Corollary 1): position `p_d`, attitude `R_d`
     /// with `R_d e3 = e3` (within [`SET_POINT_TILT_TOLERANCE`]), `f_d = m g` so that
     /// `a_ff = g e3`, and zero derivatives.
+    ///
+    /// # Errors
+    /// [`ControlError::NonFinite`] for a non-finite position or attitude,
+    /// [`ControlError::TiltedSetPoint`] when `‖R_d e3 − e3‖` exceeds
+    /// [`SET_POINT_TILT_TOLERANCE`] (a hovering vehicle cannot hold a tilt).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{ControlError, TrackingReference};
+    /// use vtol_dynamics::VehicleParams;
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let r = TrackingReference::set_point(&params, Vector3::new(1.0, 2.0, -3.0), Rotation3::identity())?;
+    /// assert_eq!(r.feedforward, Vector3::new(0.0, 0.0, 10.0)); // a_ff = g e3
+    /// let tilted = Rotation3::new(Vector3::new(0.2, 0.0, 0.0));
+    /// assert!(matches!(
+    ///     TrackingReference::set_point(&params, Vector3::zeros(), tilted),
+    ///     Err(ControlError::TiltedSetPoint { .. })
+    /// ));
+    /// # Ok::<(), ControlError>(())
+    /// ```
     pub fn set_point(
         params: &VehicleParams<T>,
         position: Vector3<T>,

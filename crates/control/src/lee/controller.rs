@@ -72,6 +72,25 @@ pub struct LeeController<T: RealField + Copy> {
 impl<T: RealField + Copy> LeeController<T> {
     /// A controller for the vehicle `params`; refuses non-finite or non-positive gains
     /// ([`ControlError::LeeInvalidGain`]).
+    ///
+    /// # Errors
+    /// [`ControlError::LeeInvalidGain`] naming the first gain that is not finite and `> 0`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{LeeController, LeeGains, TrackingReference};
+    /// use vtol_dynamics::{VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let lee = LeeController::new(params, LeeGains::lee2010(params.mass()))?;
+    /// let reference = TrackingReference::set_point(&params, Vector3::zeros(), Rotation3::identity())?;
+    /// // On the set point: hover thrust m g and no torque.
+    /// let out = lee.evaluate(&VehicleState::at_rest(Vector3::zeros(), Rotation3::identity()), &reference)?;
+    /// assert!((out.inputs.thrust - 43.4).abs() < 1e-12 && out.inputs.torque.norm() < 1e-12);
+    /// assert!(LeeController::new(params, LeeGains::uniform(1.0, 0.0, 1.0, 1.0)).is_err());
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
     pub fn new(params: VehicleParams<T>, gains: LeeGains<T>) -> Result<Self, ControlError> {
         gains.validate()?;
         Ok(Self { params, gains })
@@ -89,7 +108,8 @@ impl<T: RealField + Copy> LeeController<T> {
 
     /// One evaluation with the diagnostics.
     ///
-    /// Errors: [`ControlError::NonFinite`] for a non-finite state, reference or output,
+    /// # Errors
+    /// [`ControlError::NonFinite`] for a non-finite state, reference or output,
     /// [`ControlError::LeeVanishingThrustVector`] when `‖X‖ ≤ √ε`,
     /// [`ControlError::LeeHeadingSingular`] when `‖b3d × b1d‖ ≤ √ε`.
     #[inline]

@@ -35,6 +35,16 @@ impl<T: RealField + Copy> LeeGains<T> {
 
     /// The gains of Lee 2010's numerical example (Section V) for a vehicle of mass `mass`:
     /// `kx = 16 m`, `kv = 5.6 m`, `kR = 8.81`, `kΩ = 2.54`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::LeeGains;
+    /// use vtol_so3::Vector3;
+    ///
+    /// let g = LeeGains::lee2010(2.0_f64);
+    /// assert_eq!((g.kx, g.kv, g.k_r, g.k_omega), (32.0, 11.2, Vector3::repeat(8.81), Vector3::repeat(2.54)));
+    /// assert!(g.validate().is_ok());
+    /// ```
     pub fn lee2010(mass: T) -> Self {
         let c = |x: f64| nalgebra::convert::<f64, T>(x);
         Self::uniform(c(16.0) * mass, c(5.6) * mass, c(8.81), c(2.54))

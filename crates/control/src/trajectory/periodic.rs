@@ -108,6 +108,25 @@ impl<T: RealField + Copy> Circle<T> {
     /// positive: from x towards y)
     /// from the angle `phase` φ (rad). [`YawMode::AlongVelocity`] needs `ω ≠ 0` (then
     /// `ψ = θ ± π/2`, `ψ̇ = ω`).
+    ///
+    /// # Errors
+    /// [`TrajectoryError`] naming the field for a non-finite entry, a radius that is not `> 0`,
+    /// or [`YawMode::AlongVelocity`] with `ω = 0`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::trajectory::{Circle, Trajectory, YawMode};
+    /// use vtol_so3::Vector3;
+    ///
+    /// // 2 m about (0, 0, −5) at 0.5 rad/s, nose along the velocity.
+    /// let c = Circle::<f64>::new(Vector3::new(0.0, 0.0, -5.0), 2.0, 0.5, 0.0, YawMode::AlongVelocity)?;
+    /// let s = c.sample(1.0);
+    /// assert!(((s.position - Vector3::new(0.0, 0.0, -5.0)).norm() - 2.0).abs() < 1e-12);
+    /// // Centripetal acceleration r ω² = 0.5 m/s², speed r ω = 1 m/s.
+    /// assert!((s.acceleration.norm() - 0.5).abs() < 1e-12 && (s.velocity.norm() - 1.0).abs() < 1e-12);
+    /// assert!(Circle::<f64>::new(Vector3::zeros(), -1.0, 0.5, 0.0, YawMode::Fixed(0.0)).is_err());
+    /// # Ok::<(), vtol_control::TrajectoryError>(())
+    /// ```
     pub fn new(
         center: Vector3<T>,
         radius: T,
@@ -153,6 +172,22 @@ impl<T: RealField + Copy> Lemniscate<T> {
     /// A lemniscate of half-width `amplitude` (m, > 0) about `center` at `angular_rate`
     /// (rad/s, one figure eight per `2π/ω`) from `phase` (rad). [`YawMode::AlongVelocity`]
     /// needs `ω ≠ 0`.
+    ///
+    /// # Errors
+    /// As [`Circle::new`] (`amplitude` for the radius).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::trajectory::{Lemniscate, Trajectory, YawMode};
+    /// use vtol_so3::Vector3;
+    ///
+    /// let l = Lemniscate::<f64>::new(Vector3::zeros(), 3.0, 0.4, 0.0, YawMode::Fixed(0.0))?;
+    /// // Gerono's figure eight: |x| ≤ a, and it is periodic in 2π/ω.
+    /// let period = 2.0 * std::f64::consts::PI / 0.4;
+    /// let (a, b) = (l.sample(1.3), l.sample(1.3 + period));
+    /// assert!(a.position.x.abs() <= 3.0 && (a.position - b.position).norm() < 1e-12);
+    /// # Ok::<(), vtol_control::TrajectoryError>(())
+    /// ```
     pub fn new(
         center: Vector3<T>,
         amplitude: T,

@@ -20,8 +20,25 @@ pub struct SampledTrajectory<T: RealField + Copy> {
 
 impl<T: RealField + Copy> SampledTrajectory<T> {
     /// From `positions[i]` (m) and `yaws[i]` (rad, 0 if `None`, unwrapped) at `times[i]`
-    /// (s). Errors: fewer than 2 samples, mismatched lengths, non-finite entries,
-    /// non-increasing times.
+    /// (s).
+    ///
+    /// # Errors
+    /// [`TrajectoryError`] for fewer than 2 samples, mismatched lengths, non-finite
+    /// entries, non-increasing times.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::trajectory::{SampledTrajectory, Trajectory};
+    /// use vtol_so3::Vector3;
+    ///
+    /// // A straight line at 1 m/s, sampled every second.
+    /// let times = [0.0, 1.0, 2.0, 3.0];
+    /// let p: Vec<_> = times.iter().map(|&t| Vector3::new(t, 0.0, -1.0)).collect();
+    /// let s = SampledTrajectory::new(&times, &p, None)?;
+    /// assert!((s.sample(1.5).position - Vector3::new(1.5, 0.0, -1.0)).norm() < 1e-9);
+    /// assert!(SampledTrajectory::new(&times[..1], &p[..1], None).is_err());
+    /// # Ok::<(), vtol_control::TrajectoryError>(())
+    /// ```
     pub fn new(
         times: &[T],
         positions: &[Vector3<T>],

@@ -78,8 +78,27 @@ pub(crate) fn flat_of<T: RealField + Copy>(d: &[[T; 4]; 5]) -> FlatOutputs<T> {
 
 impl<T: RealField + Copy> MinimumSnap<T> {
     /// Through `positions[i]` (m) with yaw `yaws[i]` (rad; 0 throughout if `None`) at
-    /// `times[i]` (s, strictly increasing). Errors: fewer than 2 waypoints, mismatched
-    /// lengths, non-finite entries, non-increasing times.
+    /// `times[i]` (s, strictly increasing).
+    ///
+    /// # Errors
+    /// [`TrajectoryError`] for fewer than 2 waypoints, mismatched lengths, non-finite
+    /// entries, non-increasing times.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::trajectory::{MinimumSnap, Trajectory};
+    /// use vtol_so3::Vector3;
+    ///
+    /// let p = [Vector3::zeros(), Vector3::new(4.0, 0.0, -2.0), Vector3::new(4.0, 4.0, -2.0)];
+    /// let m = MinimumSnap::new(&[0.0, 4.0, 8.0], &p, None)?;
+    /// // Through every waypoint, at rest at both ends.
+    /// for (t, want) in [(0.0, p[0]), (4.0, p[1]), (8.0, p[2])] {
+    ///     assert!((m.sample(t).position - want).norm() < 1e-9);
+    /// }
+    /// assert!(m.sample(8.0).velocity.norm() < 1e-9);
+    /// assert!(MinimumSnap::new(&[0.0, 0.0], &p[..2], None).is_err()); // times must increase
+    /// # Ok::<(), vtol_control::TrajectoryError>(())
+    /// ```
     pub fn new(
         times: &[T],
         positions: &[Vector3<T>],
