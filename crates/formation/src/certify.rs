@@ -211,6 +211,35 @@ pub fn propagate(
 
 /// Certifies every follower of `graph` with the weights `gamma` (30) under `config`, in
 /// topological order (each parent before its children). Allocates the result.
+///
+/// # Errors
+/// [`CertifyError`] for a configuration out of range or weights that do not match the
+/// graph.
+///
+/// # Example
+/// With the paper's gains only level 1 of Fig. 4 is certified (see the module docs);
+/// [`design_level_gains`] finds per-level gains that certify every follower.
+/// ```
+/// use vtol_formation::{LambdaConfig, gamma_weights, lambda_weights, paper};
+/// use vtol_formation::certify::{CertifyConfig, certify, design_level_gains};
+///
+/// let graph = paper::fig4_graph()?;
+/// let gamma = gamma_weights(&lambda_weights(&graph, &LambdaConfig::default())?);
+/// let config = CertifyConfig {
+///     mass: paper::MASS_KG,
+///     leader_thrust: (43.3, 43.3),
+///     attitude_error: 0.1,
+///     gain_sum: vec![8.0, 8.0],
+/// };
+/// let c = certify(&graph, &gamma, &config)?;
+/// assert!(c.followers[0].margin > 0.0 && c.followers[2].margin < 0.0 && !c.certified());
+/// assert_eq!(c.warnings().len(), 1);
+/// let gains = design_level_gains(&graph, &gamma, &config, &paper::gains(), 0.2)?;
+/// let gain_sum = gains.iter().map(|g| g.k1 + g.k2).collect();
+/// let c = certify(&graph, &gamma, &CertifyConfig { gain_sum, ..config })?;
+/// assert!(c.certified() && c.min_margin() > 0.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn certify(
     graph: &Graph,
     gamma: &EdgeWeights,
@@ -260,6 +289,9 @@ pub fn certify(
 /// the levels above already chosen), so each keeps at least `κ f_lo` of margin; `k1 : k2`
 /// and `α1, α2` as in `base`. Index `ℓ` of the result is level `ℓ` (index 0 = `base`, the
 /// leader's entry, unused). `config.gain_sum` is ignored.
+///
+/// # Errors
+/// As [`certify`], and [`CertifyError::InvalidParameter`] for `keep` outside `(0, 1)`.
 pub fn design_level_gains(
     graph: &Graph,
     gamma: &EdgeWeights,
@@ -308,6 +340,16 @@ pub fn design_level_gains(
 
 /// `θ_E` from Lemma 4: with `V_R` non-increasing (exact kinematics), `Ψ ≤ V_R(0)/α1`, i.e.
 /// `1 + cos θ ≥ 2 e^{−2 V_R(0)/α1}` (19); `π` when that gives no bound.
+///
+/// # Example
+/// ```
+/// use vtol_formation::certify::attitude_bound_from_lyapunov;
+///
+/// assert_eq!(attitude_bound_from_lyapunov(0.0, 0.5), 0.0); // V_R(0) = 0: no error ever
+/// let theta = attitude_bound_from_lyapunov(0.1, 0.5);
+/// assert!(theta > 0.0 && theta < std::f64::consts::PI);
+/// assert_eq!(attitude_bound_from_lyapunov(10.0, 0.5), std::f64::consts::PI); // no bound
+/// ```
 pub fn attitude_bound_from_lyapunov(v_r0: f64, alpha1: f64) -> f64 {
     let c = 2.0 * (-2.0 * v_r0 / alpha1).exp() - 1.0;
     if c.is_finite() && c > -1.0 {

@@ -66,6 +66,32 @@ impl<T: RealField + Copy> FormationConfig<T> {
     ///
     /// `leader` is the leader's initial state and its input schedule (eq. (2)), as
     /// [`hover_leader`] returns them for a set point.
+    ///
+    /// # Example
+    /// Three followers hovering behind a set-point leader, all on the leader's row:
+    /// ```
+    /// use vtol_formation::{Edge, Formation, FormationConfig, Graph, hover_leader};
+    /// use vtol_control::Gains;
+    /// use vtol_dynamics::{VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = VehicleParams::<f64>::paper();
+    /// let (leader, schedule) = hover_leader(&params, Vector3::new(0.0, 0.0, -10.0), 0.0);
+    /// let graph = Graph::new(3, &[Edge::new(1, 0), Edge::new(2, 0), Edge::new(3, 0)])?;
+    /// let offsets: Vec<_> = (1..=3).map(|i| Vector3::new(-2.0 * f64::from(i), 0.0, 0.0)).collect();
+    /// let followers = offsets
+    ///     .iter()
+    ///     .map(|d| VehicleState::at_rest(leader.position + d, Rotation3::identity()))
+    ///     .collect();
+    /// let config = FormationConfig::new(params, Gains::paper(), 43.0, (leader, Box::new(schedule)), graph, followers, offsets);
+    /// let mut formation = Formation::new(config)?;
+    /// formation.step(0.01)?;
+    /// // Every follower starts on its slot, so it stays there (the leader hovers).
+    /// for (i, s) in formation.states().iter().enumerate().skip(1) {
+    ///     assert!((s.position - formation.leader().position - formation.offsets()[i]).norm() < 1e-9);
+    /// }
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(
         params: VehicleParams<T>,
         gains: Gains<T>,
@@ -96,6 +122,18 @@ impl<T: RealField + Copy> FormationConfig<T> {
 
 /// A set-point leader (Remark 5, Section III-C): at rest at `position` with yaw `yaw`
 /// (level attitude, `R e₃ = e₃`) under `f = m g`, `τ = 0`, so it never moves.
+///
+/// # Example
+/// ```
+/// use vtol_dynamics::{InputSchedule, VehicleParams};
+/// use vtol_so3::Vector3;
+///
+/// let params = VehicleParams::<f64>::paper();
+/// let (state, schedule) = vtol_formation::hover_leader(&params, Vector3::zeros(), 0.5);
+/// assert_eq!(state.velocity, Vector3::zeros());
+/// assert!((vtol_so3::to_euler(&state.attitude).z - 0.5).abs() < 1e-15);
+/// assert_eq!(schedule.inputs(3.0).thrust, params.mass() * params.gravity());
+/// ```
 pub fn hover_leader<T: RealField + Copy>(
     params: &VehicleParams<T>,
     position: Vector3<T>,

@@ -34,6 +34,31 @@ use crate::records::{Records, current};
 use crate::virtual_leader::{KinematicsMode, VirtualLeader};
 
 /// A leader and `n` followers running Algorithm 1 (Section IV).
+///
+/// # Example
+/// The accessors after one step of the Section V-B formation (Fig. 4 graph):
+/// ```
+/// use vtol_formation::{Formation, flying_leader, paper};
+///
+/// let followers = paper::FORMATION_FOLLOWERS.iter().map(|f| f.initial_state()).collect();
+/// let offsets = paper::FORMATION_FOLLOWERS.iter().map(|f| f.offset()).collect();
+/// let mut formation = Formation::new(flying_leader(paper::fig4_graph()?, followers, offsets))?;
+/// formation.step(0.001)?;
+/// assert_eq!(formation.leader().position, formation.states()[0].position);
+/// assert_eq!(formation.leader_inputs().thrust, paper::FORMATION_LEADER_THRUST_N);
+/// assert_eq!(formation.graph().parents(3), &[1, 2]);
+/// assert_eq!(formation.offsets()[1], paper::FORMATION_FOLLOWERS[0].offset());
+/// // λ (28): 1 for the first parent, 0.5 for the other; γ (30): γ_k = λ_k Π_{m>k} (1 − λ_m).
+/// assert_eq!(formation.lambda(3), &[1.0, 0.5]);
+/// assert_eq!(formation.gamma(3), &[0.5, 0.5]);
+/// assert_eq!((formation.law_outputs().len(), formation.virtual_leaders().len()), (3, 3));
+/// // Follower 1's only parent is the leader: its virtual leader, recorded at the start
+/// // of the step (t = 0), is the leader there (26).
+/// let vl = formation.virtual_leader(1).unwrap();
+/// assert_eq!(vl.position, paper::formation_leader_state().position);
+/// assert_eq!(formation.law_output(1).map(|o| o.inputs.thrust > 0.0), Some(true));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub struct Formation<T: RealField + Copy, L = Controller<T>> {
     pub(crate) agents: Agents<T, L>,
     pub(crate) graph: Graph,
@@ -70,6 +95,25 @@ fn paper_law<T: RealField + Copy>(
 impl<T: RealField + Copy> Formation<T> {
     /// Validates `config`, sizes every buffer and evaluates all agents once at `t0` (so
     /// an initial state outside `D`, a vanishing `F`, … are reported here).
+    ///
+    /// # Errors
+    /// [`FormationError`] naming what is wrong: sizes that do not match the graph, a bad
+    /// weight or parameter, gains violating Theorem 1 ([`FormationError::Controller`]), or an
+    /// initial evaluation the law refuses.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_formation::{Formation, flying_leader, paper};
+    ///
+    /// let followers = paper::FORMATION_FOLLOWERS.iter().map(|f| f.initial_state()).collect();
+    /// let offsets = paper::FORMATION_FOLLOWERS.iter().map(|f| f.offset()).collect();
+    /// let formation = Formation::new(flying_leader(paper::fig4_graph()?, followers, offsets))?;
+    /// assert_eq!((formation.followers(), formation.states().len()), (3, 4));
+    /// // Fewer offsets than followers is refused.
+    /// let followers = paper::FORMATION_FOLLOWERS.iter().map(|f| f.initial_state()).collect();
+    /// assert!(Formation::new(flying_leader(paper::fig4_graph()?, followers, vec![])).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(config: FormationConfig<T>) -> Result<Self, FormationError> {
         Self::build(config, paper_law, None)
     }
@@ -91,6 +135,27 @@ impl<T: RealField + Copy> Formation<T> {
     /// same numbers, bit for bit, as the evaluation that ran (which computes only the
     /// law). Fails only where [`Controller::evaluate`] refuses what the law accepted: a
     /// Lyapunov value `V_p` (14) or `V_R` (19) overflows. Allocates the returned vector.
+    ///
+    /// # Errors
+    /// [`FormationError::Controller`] when `V_p` or `V_R` overflow (see above).
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_formation::{Formation, layered_swarm};
+    ///
+    /// let mut formation = Formation::new(layered_swarm(3, 3, 2, 1)?)?;
+    /// formation.step(0.01)?;
+    /// let outs = formation.outputs()?;
+    /// assert_eq!(outs.len(), 3);
+    /// // The diagnostics belong to the law that ran: the same inputs, bit for bit.
+    /// for (full, law) in outs.iter().zip(formation.law_outputs()) {
+    ///     assert_eq!(full.inputs, law.inputs);
+    ///     assert!(full.diagnostics.v_p >= 0.0 && full.diagnostics.v_r >= 0.0);
+    /// }
+    /// assert_eq!(formation.output(2).transpose()?, Some(outs[1]));
+    /// assert!(formation.output(0).is_none()); // the leader has no law
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn outputs(&self) -> Result<Vec<ControlOutput<T>>, FormationError> {
         let (sh, cur) = (&self.agents.shared, self.agents.cur);
         self.agents
@@ -139,6 +204,25 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
     /// stage in continuous mode; at the sample instants in zero-order-hold mode).
     /// Allocation-free. On error in continuous mode the states are unchanged; in
     /// zero-order-hold mode the sub-steps before the failing one are kept.
+    ///
+    /// # Errors
+    /// [`FormationError::InvalidTimeStep`] for a `dt` that is not finite and `> 0`; the law's
+    /// or the integrator's refusal of a state reached on the way.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_formation::{Formation, layered_swarm};
+    ///
+    /// let mut formation = Formation::new(layered_swarm(4, 2, 2, 7)?)?;
+    /// let start = formation.states()[1].position;
+    /// for _ in 0..50 {
+    ///     formation.step(0.01)?;
+    /// }
+    /// assert!((formation.time() - 0.5).abs() < 1e-12);
+    /// assert_ne!(formation.states()[1].position, start);
+    /// assert!(formation.step(-0.01).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn step(&mut self, dt: T) -> Result<(), FormationError> {
         if !(dt.is_finite() && dt > T::zero()) {
             return Err(FormationError::InvalidTimeStep { dt: to_f64(dt) });

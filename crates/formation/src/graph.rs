@@ -131,6 +131,30 @@ impl Graph {
     /// weights, no duplicate edges, no parent for the leader, at least one parent for every
     /// follower, no directed cycle (Assumption 2). Together these guarantee a path from
     /// the leader to every follower.
+    ///
+    /// # Errors
+    /// The first failed check, as a [`GraphError`] naming the edge or node.
+    ///
+    /// # Example
+    /// The graph of Fig. 4: followers 1 and 2 receive from the leader, 3 from both.
+    /// ```
+    /// use vtol_formation::{Edge, Graph, GraphError};
+    ///
+    /// let edges = [Edge::new(1, 0), Edge::new(2, 0), Edge::new(3, 1), Edge::new(3, 2)];
+    /// let g = Graph::new(3, &edges)?;
+    /// assert_eq!((g.nodes(), g.edge_count()), (4, 4));
+    /// assert_eq!((g.parents(3), g.children(0)), (&[1, 2][..], &[1, 2][..]));
+    /// assert_eq!((g.level(3), g.level_count()), (Some(2), 3));
+    /// assert_eq!(g.hierarchy(), vec![vec![0], vec![1, 2], vec![3]]);
+    /// assert_eq!(g.topological_order()[0], 0);
+    /// assert_eq!(g.weight(3, 1), Some(1.0));
+    /// assert_eq!(g.edges(), edges.to_vec());
+    /// // A cycle 1 → 2 → 1 breaks Assumption 2.
+    /// let cycle = [Edge::new(1, 0), Edge::new(1, 2), Edge::new(2, 1)];
+    /// assert!(Graph::new(2, &cycle).is_err());
+    /// assert!(matches!(Graph::new(1, &[Edge::new(1, 1)]), Err(GraphError::SelfLoop { .. })));
+    /// # Ok::<(), GraphError>(())
+    /// ```
     pub fn new(followers: usize, edges: &[Edge]) -> Result<Self, GraphError> {
         let nodes = followers + 1;
         for e in edges {
@@ -373,6 +397,18 @@ fn find_cycle(remaining: &[usize], parent_start: &[usize], parent_list: &[usize]
 /// `ℓ ≥ 2` receives from one random node of level `ℓ − 1` (which fixes its level) and from
 /// up to `max_parents − 1` further distinct random nodes of any lower level, the leader
 /// included. The same seed always gives the same graph.
+///
+/// # Errors
+/// [`GraphError::InvalidLayout`] for a zero `width` or `max_parents`.
+///
+/// # Example
+/// ```
+/// let g = vtol_formation::layered(10, 3, 2, 42)?;
+/// assert_eq!((g.followers(), g.level_count()), (10, 5)); // ⌈10/3⌉ levels + the leader's
+/// assert!((1..=10).all(|i| !g.parents(i).is_empty() && g.parents(i).len() <= 2));
+/// assert_eq!(g, vtol_formation::layered(10, 3, 2, 42)?); // the seed fixes the graph
+/// # Ok::<(), vtol_formation::GraphError>(())
+/// ```
 pub fn layered(
     followers: usize,
     width: usize,

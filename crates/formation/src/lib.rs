@@ -22,6 +22,27 @@
 //!
 //! Conventions as in `vtol-dynamics`: inertial z down, gravity `+g e₃`, thrust along
 //! `−R e₃`, body-frame `ω` and `τ`, SI units.
+//!
+//! # Typical use
+//! The Section V-B formation (Fig. 4 graph, the paper's vehicles, gains and leader) for 5 s:
+//!
+//! ```
+//! use vtol_formation::{Formation, flying_leader, paper};
+//!
+//! let followers = paper::FORMATION_FOLLOWERS.iter().map(|f| f.initial_state()).collect();
+//! let offsets = paper::FORMATION_FOLLOWERS.iter().map(|f| f.offset()).collect();
+//! let mut formation = Formation::new(flying_leader(paper::fig4_graph()?, followers, offsets))?;
+//! // ‖p_i − (p_0 + d_i0)‖, the formation error of Theorem 2.
+//! let error = |f: &Formation<f64>, i: usize| (f.states()[i].position - f.leader().position - f.offsets()[i]).norm();
+//! let start = error(&formation, 1);
+//! for _ in 0..500 {
+//!     formation.step(0.01)?; // Algorithm 1 for every follower, RK4
+//! }
+//! assert!(error(&formation, 1) < start);
+//! let thrust: Vec<f64> = formation.law_outputs().map(|o| o.inputs.thrust).collect();
+//! assert!(thrust.iter().all(|&f| f > 0.0));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![warn(missing_docs)]
 
 mod agent;

@@ -140,12 +140,26 @@ fn v3(a: [f64; 3]) -> Vector3<f64> {
 }
 
 /// The rotation of Euler angles `Θ = [φ, θ, ψ]` given in degrees (eq. (8)).
+///
+/// # Example
+/// ```
+/// let r = vtol_formation::paper::attitude_deg([0.0, 0.0, 90.0]);
+/// assert!((r * vtol_so3::Vector3::x() - vtol_so3::Vector3::y()).norm() < 1e-15);
+/// ```
 pub fn attitude_deg(euler_deg: [f64; 3]) -> nalgebra::Rotation3<f64> {
     let [phi, theta, psi] = euler_deg.map(f64::to_radians);
     from_euler(phi, theta, psi)
 }
 
 /// The Section V vehicle: `m`, `J`, `g` above.
+///
+/// # Example
+/// ```
+/// use vtol_formation::paper;
+///
+/// assert_eq!((paper::vehicle().mass(), paper::vehicle().gravity()), (paper::MASS_KG, paper::GRAVITY_M_S2));
+/// assert_eq!(paper::gains().k1 + paper::gains().k2, paper::K1 + paper::K2);
+/// ```
 pub fn vehicle() -> VehicleParams<f64> {
     VehicleParams::new(
         MASS_KG,
@@ -166,12 +180,31 @@ pub fn gains() -> Gains<f64> {
 }
 
 /// The assumed Fig. 4 graph over the leader and three followers.
+///
+/// # Errors
+/// None in practice: the edges are [`FIG4_EDGES`], a valid DAG (checked by the tests).
+///
+/// # Example
+/// ```
+/// let g = vtol_formation::paper::fig4_graph()?;
+/// assert_eq!((g.followers(), g.parents(3)), (3, &[1, 2][..]));
+/// # Ok::<(), vtol_formation::GraphError>(())
+/// ```
 pub fn fig4_graph() -> Result<Graph, GraphError> {
     let edges: Vec<Edge> = FIG4_EDGES.iter().map(|&(c, p)| Edge::new(c, p)).collect();
     Graph::new(3, &edges)
 }
 
 /// Section V-B's leader at `t = 0`: `p_0(0)`, `v_0(0)`, `Θ_0(0)` above, `ω_0(0) = 0`.
+///
+/// # Example
+/// ```
+/// use vtol_formation::paper;
+///
+/// let s = paper::formation_leader_state();
+/// assert_eq!(s.velocity, vtol_so3::Vector3::from(paper::FORMATION_LEADER_VELOCITY_M_S));
+/// assert_eq!(s.attitude, paper::attitude_deg(paper::FORMATION_LEADER_EULER_DEG));
+/// ```
 pub fn formation_leader_state() -> VehicleState<f64> {
     let mut leader = VehicleState::at_rest(
         v3(FORMATION_LEADER_POSITION_M),

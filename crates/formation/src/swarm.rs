@@ -14,6 +14,16 @@ use crate::paper;
 /// `v0 = [0.45, 0.55, 0.5]` m/s, yaw `π/3`).
 /// Offsets form a grid of `columns` followers per row, 5 m apart and 10 m above the
 /// leader; each follower starts at rest, 2.4 m and 0.24 rad from its slot.
+///
+/// # Errors
+/// As [`crate::graph::layered`].
+///
+/// # Example
+/// ```
+/// let config = vtol_formation::layered_swarm(12, 4, 4, 3)?;
+/// assert_eq!((config.followers.len(), config.offsets.len(), config.graph.level_count()), (12, 12, 4));
+/// # Ok::<(), vtol_formation::GraphError>(())
+/// ```
 pub fn layered_swarm(
     followers: usize,
     width: usize,
@@ -42,6 +52,17 @@ pub fn layered_swarm(
 /// A Section V-B formation on any `graph`: the paper's vehicle and gains, `f_min`, the
 /// leader's initial state and its sinusoidal torque schedule, all from [`crate::paper`];
 /// `followers` and `offsets` (`d_i0`, m) are by follower, as in [`FormationConfig::new`].
+///
+/// # Example
+/// ```
+/// use vtol_formation::{flying_leader, paper};
+///
+/// let followers = paper::FORMATION_FOLLOWERS.iter().map(|f| f.initial_state()).collect();
+/// let offsets = paper::FORMATION_FOLLOWERS.iter().map(|f| f.offset()).collect();
+/// let config = flying_leader(paper::fig4_graph()?, followers, offsets);
+/// assert_eq!((config.f_min, config.leader), (paper::F_MIN_N, paper::formation_leader_state()));
+/// # Ok::<(), vtol_formation::GraphError>(())
+/// ```
 pub fn flying_leader(
     graph: Graph,
     followers: Vec<VehicleState<f64>>,

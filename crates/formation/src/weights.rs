@@ -46,6 +46,17 @@ impl Default for LambdaConfig {
 
 impl LambdaConfig {
     /// All non-first parents get `default_lambda ∈ (0, 1)`.
+    ///
+    /// # Errors
+    /// [`WeightError`] when `default_lambda` is not in `(0, 1)`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_formation::LambdaConfig;
+    ///
+    /// assert!(LambdaConfig::new(0.3).is_ok());
+    /// assert!(LambdaConfig::new(1.0).is_err());
+    /// ```
     pub fn new(default_lambda: f64) -> Result<Self, WeightError> {
         check_open_unit("default_lambda", 0, 0, default_lambda)?;
         Ok(Self {
@@ -55,6 +66,19 @@ impl LambdaConfig {
     }
 
     /// Adds the override `λ_{child,parent} = lambda ∈ (0, 1)`.
+    ///
+    /// # Errors
+    /// [`WeightError`] when `lambda` is not in `(0, 1)`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_formation::{LambdaConfig, lambda_weights, paper};
+    ///
+    /// let config = LambdaConfig::new(0.5)?.with_override(3, 2, 0.25)?;
+    /// let lambda = lambda_weights(&paper::fig4_graph()?, &config)?;
+    /// assert_eq!(lambda.row(3), &[1.0, 0.25]); // parent 1 first (λ = 1), then parent 2
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn with_override(
         mut self,
         child: usize,
@@ -97,6 +121,22 @@ impl EdgeWeights {
 
 /// `λ_ij` of eq. (28) for every edge of `graph`: 1 for the smallest-index parent of each
 /// follower, the configured value in `(0, 1)` for the others.
+///
+/// # Errors
+/// [`WeightError`] for an override on an edge the graph does not have.
+///
+/// # Example
+/// ```
+/// use vtol_formation::{LambdaConfig, gamma_weights, lambda_weights, paper};
+///
+/// let lambda = lambda_weights(&paper::fig4_graph()?, &LambdaConfig::default())?;
+/// assert_eq!((lambda.nodes(), lambda.row(1), lambda.row(3)), (4, &[1.0][..], &[1.0, 0.5][..]));
+/// assert!(lambda.row(0).is_empty()); // the leader has no parents
+/// // γ (30) is a convex combination per follower.
+/// let gamma = gamma_weights(&lambda);
+/// assert_eq!(gamma.row(3), &[0.5, 0.5]);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn lambda_weights(graph: &Graph, config: &LambdaConfig) -> Result<EdgeWeights, WeightError> {
     check_open_unit("default_lambda", 0, 0, config.default_lambda)?;
     let nodes = graph.nodes();
