@@ -62,6 +62,35 @@ impl<T: RealField + Copy, L: TrackingLaw<T>> Follower<T, L> {
     ///
     /// # Errors
     /// [`FollowerError::NonFiniteOffset`] when the offset is not finite.
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let law = Controller::new(params, Gains::paper(), 43.0)?;
+    /// let f = Follower::new(law, Vector3::new(-3.0, 0.0, 0.0), KinematicsMode::Paper)?;
+    /// assert_eq!((f.offset().x, f.kinematics()), (-3.0, KinematicsMode::Paper));
+    /// assert!(Follower::new(law, Vector3::new(f64::NAN, 0.0, 0.0), KinematicsMode::Paper).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn new(
         law: L,
         offset: Vector3<T>,
@@ -97,6 +126,37 @@ impl<T: RealField + Copy, L: TrackingLaw<T>> Follower<T, L> {
     ///
     /// # Errors
     /// As [`virtual_leader_from`].
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let f = Follower::new(Controller::new(params, Gains::paper(), 43.0)?, Vector3::zeros(), KinematicsMode::Paper)?;
+    /// let vl = f.virtual_leader(parents.iter(), &lambda, &gamma)?;
+    /// // Both parents estimate the leader at the origin; the attitude is half way along the
+    /// // geodesic (27) from yaw 0 to yaw 0.4.
+    /// assert!(vl.position.norm() < 1e-12);
+    /// assert!((vtol_so3::to_euler(&vl.attitude).z - 0.2).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[inline]
     pub fn virtual_leader<'a, P, I>(
         &self,
@@ -116,6 +176,38 @@ impl<T: RealField + Copy, L: TrackingLaw<T>> Follower<T, L> {
     ///
     /// # Errors
     /// The law's [`ControlError`].
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let f = Follower::new(Controller::new(params, Gains::paper(), 43.0)?, Vector3::new(0.0, 2.0, 0.0), KinematicsMode::Paper)?;
+    /// let vl = f.virtual_leader(parents.iter(), &lambda, &gamma)?;
+    /// let reference = vl.reference(f.offset());
+    /// let me = VehicleState::at_rest(Vector3::new(0.0, 2.0, 0.0), vl.attitude);
+    /// let out = f.track(&me, &reference)?;
+    /// // On its slot with the virtual leader's attitude: hover thrust.
+    /// assert!((out.inputs.thrust - hover).abs() < 1e-9);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[inline]
     pub fn track(
         &self,
@@ -130,6 +222,38 @@ impl<T: RealField + Copy, L: TrackingLaw<T>> Follower<T, L> {
     ///
     /// # Errors
     /// [`FollowerError::VirtualLeader`] (step 2) or [`FollowerError::Control`] (3–7).
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let f = Follower::new(Controller::new(params, Gains::paper(), 43.0)?, Vector3::new(0.0, 2.0, 0.0), KinematicsMode::Paper)?;
+    /// let me = VehicleState::at_rest(Vector3::new(0.5, 2.0, 0.0), Rotation3::identity());
+    /// let out = f.step(&me, parents.iter(), &lambda, &gamma)?;
+    /// // Step 2 then steps 3–7: the same as virtual_leader followed by track.
+    /// let vl = f.virtual_leader(parents.iter(), &lambda, &gamma)?;
+    /// assert_eq!(out.virtual_leader, vl);
+    /// assert_eq!(out.law, f.track(&me, &vl.reference(f.offset()))?);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[inline]
     pub fn step<'a, P, I>(
         &self,
@@ -155,6 +279,37 @@ impl<T: RealField + Copy, L: TrackingLaw<T>> Follower<T, L> {
 
     /// What this follower publishes to its children after a step: its measured state,
     /// its offset and the law's `f`, `ḟ`, `f̈`, `τ`.
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let f = Follower::new(Controller::new(params, Gains::paper(), 43.0)?, Vector3::new(0.0, 2.0, 0.0), KinematicsMode::Paper)?;
+    /// let me = VehicleState::at_rest(Vector3::new(0.5, 2.0, 0.0), Rotation3::identity());
+    /// let out = f.step(&me, parents.iter(), &lambda, &gamma)?;
+    /// let sent = f.message(&me, &out.law);
+    /// assert_eq!((sent.state, sent.offset, sent.thrust), (me, *f.offset(), out.law.inputs.thrust));
+    /// assert!(sent.is_finite());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn message(&self, measured: &VehicleState<T>, law: &LawOutput<T>) -> Message<T> {
         Message {
             state: *measured,

@@ -53,6 +53,36 @@ impl<T: RealField + Copy> Message<T> {
     }
 
     /// Writes a follower's law output: `f`, `ḟ`, `f̈` and `τ` (Algorithm 1, steps 4, 7).
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let f = Follower::new(Controller::new(params, Gains::paper(), 43.0)?, Vector3::zeros(), KinematicsMode::Paper)?;
+    /// let out = f.step(&parents[0].state, parents.iter(), &lambda, &gamma)?;
+    /// let mut m = parents[0];
+    /// m.set_law_output(&out.law);
+    /// assert_eq!((m.thrust, m.torque), (out.law.inputs.thrust, out.law.inputs.torque));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[inline]
     pub fn set_law_output(&mut self, law: &LawOutput<T>) {
         self.thrust = law.inputs.thrust;
@@ -62,6 +92,35 @@ impl<T: RealField + Copy> Message<T> {
     }
 
     /// Writes the leader's scheduled inputs (2) and their thrust rates.
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let mut m = parents[0];
+    /// let li = vtol_dynamics::LeaderInputs { thrust: 44.0, thrust_dot: 0.5, thrust_ddot: 0.0, torque: Vector3::zeros() };
+    /// m.set_leader_inputs(&li);
+    /// assert_eq!((m.thrust, m.thrust_dot), (44.0, 0.5));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[inline]
     pub fn set_leader_inputs(&mut self, li: &LeaderInputs<T>) {
         self.thrust = li.thrust;

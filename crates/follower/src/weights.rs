@@ -58,6 +58,13 @@ pub enum WeightError {
 ///
 /// # Errors
 /// [`WeightError::LambdaOutOfRange`] otherwise (NaN included).
+///
+/// # Example
+/// ```
+/// assert!(vtol_follower::check_lambda("lambda", 3, 2, 0.5).is_ok());
+/// let e = vtol_follower::check_lambda("lambda", 3, 2, 1.0).unwrap_err();
+/// assert!(e.to_string().contains("lambda"));
+/// ```
 pub fn check_lambda(
     field: &'static str,
     child: usize,
@@ -79,6 +86,14 @@ pub fn check_lambda(
 /// One follower's `γ` from its `λ` (both in ascending parent order), eq. (30):
 /// `γ_k = λ_k Π_{m > k} (1 − λ_m)`. With `λ_0 = 1` the weights are non-negative and sum
 /// to 1 (the product telescopes). Writes `min(lambda.len(), gamma.len())` entries.
+///
+/// # Example
+/// ```
+/// let mut gamma = [0.0; 3];
+/// vtol_follower::gamma_row(&[1.0, 0.5, 0.5], &mut gamma);
+/// // γ_k = λ_k Π_{m>k} (1 − λ_m): (0.25, 0.25, 0.5), summing to 1.
+/// assert_eq!(gamma, [0.25, 0.25, 0.5]);
+/// ```
 pub fn gamma_row<T: RealField + Copy>(lambda: &[T], gamma: &mut [T]) {
     let mut tail = T::one();
     for (l, g) in lambda.iter().zip(gamma.iter_mut()).rev() {

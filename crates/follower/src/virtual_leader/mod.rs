@@ -103,6 +103,37 @@ impl<T: RealField + Copy> VirtualLeader<T> {
     /// The tracking reference of a follower with offset `d_i0`: the law's position error
     /// `e_p = p_i − reference.position` is then `p_i − d_i0 − p_vt` (Algorithm 1, step 3),
     /// with `v_vt`, the feed-forward of (33) and `b1d = R_vt e₁` (step 5) with derivatives.
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let vl = vtol_follower::virtual_leader(&params, &parents, &lambda, &gamma, KinematicsMode::Paper)?;
+    /// let d = Vector3::new(0.0, 2.0, 0.0);
+    /// let r = vl.reference(&d);
+    /// // The law's e_p = p_i − r.position = p_i − d − p_vt (Algorithm 1, step 3).
+    /// assert_eq!(r.position, vl.position + d);
+    /// assert_eq!(r.heading, vl.heading()[0]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn reference(&self, offset: &Vector3<T>) -> TrackingReference<T> {
         let [heading, heading_dot, heading_ddot] = self.heading();
         TrackingReference {
@@ -119,6 +150,35 @@ impl<T: RealField + Copy> VirtualLeader<T> {
 
     /// `b1d = R_vt e₁` (Algorithm 1, step 5) and its first two time derivatives:
     /// `ḃ1d = R_vt (ω_vt × e₁)`, `b̈1d = R_vt (ω_vt × (ω_vt × e₁) + ω̇_vt × e₁)`.
+    ///
+    /// # Example
+    /// ```
+    /// # use vtol_control::{Controller, Gains};
+    /// # use vtol_dynamics::{VehicleParams, VehicleState};
+    /// # use vtol_follower::{Follower, KinematicsMode, Message};
+    /// # use vtol_so3::{Rotation3, Vector3};
+    /// # let params = VehicleParams::<f64>::paper();
+    /// # let hover = params.mass() * params.gravity();
+    /// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+    /// # // estimate p − d is the origin).
+    /// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+    /// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+    /// #     offset: p,
+    /// #     thrust: hover,
+    /// #     thrust_dot: 0.0,
+    /// #     thrust_ddot: 0.0,
+    /// #     torque: Vector3::zeros(),
+    /// # };
+    /// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+    /// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+    /// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+    /// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+    /// let vl = vtol_follower::virtual_leader(&params, &parents, &lambda, &gamma, KinematicsMode::Paper)?;
+    /// let [b1d, b1d_dot, _] = vl.heading();
+    /// assert_eq!(b1d, vl.attitude * Vector3::x());
+    /// assert_eq!(b1d_dot, Vector3::zeros()); // no rotation rate
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn heading(&self) -> [Vector3<T>; 3] {
         let w = self.angular_velocity;
         let wd = self.angular_acceleration;
@@ -191,6 +251,37 @@ impl<T: RealField + Copy> AttitudeJet<T> {
 ///
 /// `parents`, `lambda` (eq. (28), `lambda[0] = 1`) and `gamma` (eq. (30)) are in ascending
 /// parent order. The fleet shares `params` (`m`, `J`). Allocation-free.
+///
+/// # Example
+/// ```
+/// # use vtol_control::{Controller, Gains};
+/// # use vtol_dynamics::{VehicleParams, VehicleState};
+/// # use vtol_follower::{Follower, KinematicsMode, Message};
+/// # use vtol_so3::{Rotation3, Vector3};
+/// # let params = VehicleParams::<f64>::paper();
+/// # let hover = params.mass() * params.gravity();
+/// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+/// # // estimate p − d is the origin).
+/// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+/// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+/// #     offset: p,
+/// #     thrust: hover,
+/// #     thrust_dot: 0.0,
+/// #     thrust_ddot: 0.0,
+/// #     torque: Vector3::zeros(),
+/// # };
+/// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+/// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+/// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+/// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+/// let vl = vtol_follower::virtual_leader(&params, &parents, &lambda, &gamma, KinematicsMode::Paper)?;
+/// assert!(vl.position.norm() < 1e-12);
+/// // γ (30) weights the parents' feed-forwards (32): both hover, so a_ff = g e3.
+/// assert!((vl.feedforward - Vector3::new(0.0, 0.0, 10.0)).norm() < 1e-12);
+/// // λ must start at 1 (28).
+/// assert!(vtol_follower::virtual_leader(&params, &parents, &[0.5, 0.5], &gamma, KinematicsMode::Paper).is_err());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn virtual_leader<T: RealField + Copy>(
     params: &VehicleParams<T>,
     parents: &[Message<T>],
@@ -317,6 +408,34 @@ impl<'a, T: RealField + Copy> ParentView<'a, T> for Published<'a, T> {
 /// takes a straight-line path: with `γ = λ = 1` (28), (30) the sums have one term and the
 /// iteration (27) stops at the parent, so the virtual leader is the parent's own attitude,
 /// rates, leader estimate and feed-forward (Lemma 5), bit for bit what the loop gives.
+///
+/// # Example
+/// ```
+/// # use vtol_control::{Controller, Gains};
+/// # use vtol_dynamics::{VehicleParams, VehicleState};
+/// # use vtol_follower::{Follower, KinematicsMode, Message};
+/// # use vtol_so3::{Rotation3, Vector3};
+/// # let params = VehicleParams::<f64>::paper();
+/// # let hover = params.mass() * params.gravity();
+/// # // A hovering sender at `p` with yaw `yaw` and formation offset `p` (so its leader
+/// # // estimate p − d is the origin).
+/// # let msg = |p: Vector3<f64>, yaw: f64| Message {
+/// #     state: VehicleState::at_rest(p, Rotation3::from_axis_angle(&Vector3::z_axis(), yaw)),
+/// #     offset: p,
+/// #     thrust: hover,
+/// #     thrust_dot: 0.0,
+/// #     thrust_ddot: 0.0,
+/// #     torque: Vector3::zeros(),
+/// # };
+/// # // Two parents, the leader (node 0, at the origin) and a follower 2 m north yawed 0.4 rad;
+/// # // λ (28) = (1, 0.5), γ (30) = (0.5, 0.5).
+/// # let parents = [msg(Vector3::zeros(), 0.0), msg(Vector3::new(2.0, 0.0, 0.0), 0.4)];
+/// # let (lambda, gamma) = ([1.0, 0.5], [0.5, 0.5]);
+/// let from_slice = vtol_follower::virtual_leader(&params, &parents, &lambda, &gamma, KinematicsMode::Exact)?;
+/// let from_iter = vtol_follower::virtual_leader_from(&params, parents.iter(), &lambda, &gamma, KinematicsMode::Exact)?;
+/// assert_eq!(from_slice, from_iter);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[inline]
 pub fn virtual_leader_from<'a, T, P, I>(
     params: &VehicleParams<T>,
