@@ -32,6 +32,7 @@ impl<T: RealField + Copy> Gains<T> {
     /// assert_eq!((g.k1, g.k2, g.alpha1, g.alpha2), (5.0, 3.0, 0.5, 0.5));
     /// assert!(g.validate().is_ok());
     /// ```
+    #[must_use]
     pub fn paper() -> Self {
         let c = |x: f64| nalgebra::convert::<f64, T>(x);
         Self {

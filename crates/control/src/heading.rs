@@ -118,6 +118,7 @@ impl HeadingReference {
     ];
 
     /// True for `+b1d`.
+    #[must_use]
     pub fn is_primary(self) -> bool {
         self == Self::B1d
     }
@@ -411,6 +412,9 @@ impl<T: RealField + Copy> HeadingFrame<T> {
     }
 
     /// The frame from the heading `b1d` and the feed-forward `a_ff` jets;
+    /// [`ControlError::HeadingSingular`] when `‖a_ff × b1d‖ ≤ √ε`.
+    ///
+    /// # Errors
     /// [`ControlError::HeadingSingular`] when `‖a_ff × b1d‖ ≤ √ε`.
     pub fn new(heading: &Jet3<T>, feedforward: &Jet3<T>) -> Result<Self, ControlError> {
         let n = feedforward

@@ -191,6 +191,10 @@ impl<T: RealField + Copy> IntermediateAttitude<T> {
     /// or off: without it, (6) is evaluated with `heading` as given (the hybrid heading of
     /// [`crate::heading`] passes its active candidate, whose margin it keeps away from 0),
     /// and [`ControlError::HeadingSingular`] is returned when `‖b3c × h‖ ≤ √ε`.
+    ///
+    /// # Errors
+    /// [`ControlError::HeadingSingular`] when `‖b3c × h‖ ≤ √ε` without the blend, or what
+    /// [`IntermediateAttitude::from_axis`] reports with it.
     #[inline(always)]
     pub fn from_axis_with(
         axis: &Jet3<T>,

@@ -36,6 +36,7 @@ impl<T: RealField + Copy> Preset<T> {
     /// let p = Preset::<f64>::paper();
     /// assert_eq!((p.params.mass(), p.gains.k1, p.max_thrust), (4.34, 5.0, 2.0 * 43.4));
     /// ```
+    #[must_use]
     pub fn paper() -> Self {
         let gains = Gains::paper();
         Self {
@@ -60,6 +61,7 @@ impl<T: RealField + Copy> Preset<T> {
     /// // Theorem 1 holds for a hover with margin: m(k1 + k2) = 3.8 N < m g = 4.905 N.
     /// assert!(p.params.mass() * (p.gains.k1 + p.gains.k2) < p.params.mass() * p.params.gravity());
     /// ```
+    #[must_use]
     pub fn small_quadrotor() -> Self {
         let j = Matrix3::from_diagonal(&Vector3::new(c(2.5e-3), c(2.5e-3), c(4.5e-3)));
         let params = VehicleParams::new(c(0.5), j, c(9.81)).expect("valid parameters");
@@ -90,6 +92,7 @@ impl<T: RealField + Copy> Preset<T> {
     /// let spec = Preset::<f64>::small_quadrotor_spec();
     /// assert_eq!((spec.position_bandwidth, spec.position_damping), (2.0, 0.9));
     /// ```
+    #[must_use]
     pub fn small_quadrotor_spec() -> DesignSpec<T> {
         DesignSpec {
             position_bandwidth: c(2.0),

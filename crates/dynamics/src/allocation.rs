@@ -153,6 +153,9 @@ impl<T: RealField + Copy> Allocator<T> {
     /// non-finite coefficients ([`DynamicsError::InvalidParameter`], naming the field) and
     /// a singular or ill-conditioned `B` ([`DynamicsError::SingularAllocation`], condition
     /// estimate above [`MAX_ALLOCATION_CONDITION`]; e.g. collinear rotors). No limits.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] and [`DynamicsError::SingularAllocation`] as above.
     pub fn new(rotors: [Rotor<T>; 4]) -> Result<Self, DynamicsError> {
         let mut matrix = Matrix4::zeros();
         for (i, r) in rotors.iter().enumerate() {
@@ -186,6 +189,10 @@ impl<T: RealField + Copy> Allocator<T> {
     /// The paper's "+" layout (Section II-A, rotors 1–4 at `(d, 0)`, `(0, −d)`, `(−d, 0)`,
     /// `(0, d)`; 1, 3 counter-clockwise), so that `τ1 = d(f2 − f4)`, `τ2 = d(f1 − f3)`,
     /// `τ3 = c_τ(f1 − f2 + f3 − f4)` with `c_τ = c_q/c_f` ([`crate::QuadMixer`]'s `mix`).
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] naming a length or coefficient that is not finite
+    /// and `> 0`.
     pub fn quad_plus(
         arm_length: T,
         thrust_coefficient: T,
@@ -204,6 +211,9 @@ impl<T: RealField + Copy> Allocator<T> {
     /// The "X" layout, numbered as PX4's quadrotor X: 1 front-right and 2 rear-left
     /// counter-clockwise, 3 front-left and 4 rear-right clockwise, at `d/√2` from each
     /// body axis (x forward, y right, z down).
+    ///
+    /// # Errors
+    /// As [`Allocator::quad_plus`].
     pub fn quad_x(
         arm_length: T,
         thrust_coefficient: T,
@@ -248,6 +258,9 @@ impl<T: RealField + Copy> Allocator<T> {
 
     /// The same allocator with per-rotor thrust limits `0 ≤ min < max` (N, finite):
     /// [`Allocator::allocate`] then saturates with priorities instead of failing.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] unless `0 ≤ min < max` (finite).
     pub fn with_thrust_limits(self, min: T, max: T) -> Result<Self, DynamicsError> {
         check_thrust_limits(min, max)?;
         Ok(Self {
@@ -258,6 +271,9 @@ impl<T: RealField + Copy> Allocator<T> {
 
     /// The same allocator with rotor speed limits `0 ≤ ϖ_min < ϖ_max` (rad/s), as thrust
     /// limits `c_f ϖ²` (rotors must share `c_f`, else the tightest thrust range is used).
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] unless `0 ≤ ϖ_min < ϖ_max` (finite).
     pub fn with_speed_limits(self, min: T, max: T) -> Result<Self, DynamicsError> {
         if !(min.is_finite() && min >= T::zero() && max.is_finite() && max > min) {
             return Err(DynamicsError::InvalidParameter {
@@ -316,7 +332,8 @@ impl<T: RealField + Copy> Allocator<T> {
     /// The rotor thrusts for `inputs`: exact (`B⁻¹u`) without limits, prioritised
     /// saturation with limits (see [`Allocator`]).
     ///
-    /// Errors: [`DynamicsError::NonFinite`] for non-finite inputs (or, without limits, an
+    /// # Errors
+    /// [`DynamicsError::NonFinite`] for non-finite inputs (or, without limits, an
     /// exact allocation that overflows); without limits,
     /// [`DynamicsError::NegativeRotorThrust`] for a rotor below `−8 ε` times the scale of
     /// the command (round-off negatives become 0).

@@ -52,6 +52,9 @@ fn positive<T: RealField + Copy>(field: &'static str, value: T) -> Result<T, Dyn
 impl<T: RealField + Copy> QuadMixer<T> {
     /// Arm length `d` (m), force-to-moment factor `c_τ` (m) and thrust coefficient
     /// `c_ω` (N·s²/rad²), all finite and > 0; no thrust limits.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] naming a value that is not finite and `> 0`.
     pub fn new(
         arm_length: T,
         torque_coefficient: T,
@@ -67,6 +70,9 @@ impl<T: RealField + Copy> QuadMixer<T> {
 
     /// The same mixer with per-rotor thrust limits `0 ≤ min < max` (N, finite):
     /// [`QuadMixer::allocate`] then clamps instead of failing.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] unless `0 ≤ min < max` (finite).
     pub fn with_thrust_limits(self, min: T, max: T) -> Result<Self, DynamicsError> {
         crate::allocation::check_thrust_limits(min, max)?;
         Ok(Self {
@@ -94,6 +100,10 @@ impl<T: RealField + Copy> QuadMixer<T> {
 
     /// The general [`Allocator`] of this mixer ("+" layout, the same limits): its
     /// [`Allocator::mix`] equals [`QuadMixer::mix`].
+    ///
+    /// # Errors
+    /// What [`Allocator::quad_plus`] and [`Allocator::with_thrust_limits`] report (not for a
+    /// mixer that [`QuadMixer::new`] accepted).
     pub fn allocator(&self) -> Result<Allocator<T>, DynamicsError> {
         let a = Allocator::quad_plus(
             self.arm_length,
@@ -110,6 +120,9 @@ impl<T: RealField + Copy> QuadMixer<T> {
     /// then roll/pitch, then yaw; see [`Allocator::allocate`]) instead of per-rotor
     /// clamping, and the cut axes reported. Builds the allocator (a 4×4 inverse) on every
     /// call: a loop should keep [`QuadMixer::allocator`] instead.
+    ///
+    /// # Errors
+    /// As [`Allocator::allocate`] with limits, and what [`QuadMixer::allocator`] reports.
     pub fn allocate_prioritized(&self, inputs: &Inputs<T>) -> Result<Allocation<T>, DynamicsError> {
         self.allocator()?.allocate(inputs)
     }
@@ -139,6 +152,10 @@ impl<T: RealField + Copy> QuadMixer<T> {
     /// (beyond round-off) is an error naming the rotor; round-off negatives become 0.
     /// With limits, each rotor is clamped and the command reports saturation; `applied`
     /// is then what the clamped thrusts produce. Non-finite inputs are an error.
+    ///
+    /// # Errors
+    /// [`DynamicsError::NonFinite`] for non-finite inputs; without limits,
+    /// [`DynamicsError::NegativeRotorThrust`] naming the rotor.
     pub fn allocate(&self, inputs: &Inputs<T>) -> Result<RotorCommand<T>, DynamicsError> {
         if !inputs.thrust.is_finite() {
             return Err(DynamicsError::NonFinite {

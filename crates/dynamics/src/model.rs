@@ -123,6 +123,7 @@ impl<T: RealField + Copy> VehicleParams<T> {
     /// let p = VehicleParams::<f64>::paper();
     /// assert_eq!((p.mass(), p.gravity(), p.inertia()[(2, 2)]), (4.34, 10.0, 0.3));
     /// ```
+    #[must_use]
     pub fn paper() -> Self {
         let c = |x: f64| nalgebra::convert::<f64, T>(x);
         Self::new(
@@ -381,6 +382,9 @@ pub struct LinearDrag<T: RealField + Copy> {
 
 impl<T: RealField + Copy> LinearDrag<T> {
     /// Checks that every coefficient is finite and `≥ 0`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] for a coefficient that is negative or not finite.
     pub fn new(coefficients: Vector3<T>) -> Result<Self, DynamicsError> {
         for c in coefficients.iter() {
             if !(c.is_finite() && *c >= T::zero()) {

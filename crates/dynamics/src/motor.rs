@@ -15,6 +15,9 @@ pub struct MotorLag<T: RealField + Copy> {
 
 impl<T: RealField + Copy> MotorLag<T> {
     /// A lag with `T_m` finite and `> 0`.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidParameter`] unless `T_m` is finite and `> 0`.
     pub fn new(time_constant: T) -> Result<Self, DynamicsError> {
         if !(time_constant.is_finite() && time_constant > T::zero()) {
             return Err(DynamicsError::InvalidParameter {
@@ -43,7 +46,8 @@ impl<T: RealField + Copy> MotorLag<T> {
     /// The speeds after `dt` with the command held: the exact solution
     /// `ϖ(t + dt) = ϖ_c + (ϖ(t) − ϖ_c) e^(−dt/T_m)` (stable for any `dt`).
     ///
-    /// Errors: [`DynamicsError::InvalidTimeStep`] unless `dt` is finite and `> 0`;
+    /// # Errors
+    /// [`DynamicsError::InvalidTimeStep`] unless `dt` is finite and `> 0`;
     /// [`DynamicsError::NonFinite`] for non-finite speeds or commands.
     pub fn step(
         &self,

@@ -151,12 +151,14 @@ impl Certificate {
     }
 
     /// True when every follower's margin is positive.
+    #[must_use]
     pub fn certified(&self) -> bool {
         self.min_margin() > 0.0
     }
 
     /// One line per follower whose margin is not positive, with the numbers (for a
     /// scenario's validation warnings).
+    #[must_use]
     pub fn warnings(&self) -> Vec<String> {
         self.followers
             .iter()
@@ -184,6 +186,7 @@ fn published(c: &FollowerCertificate) -> (f64, f64, f64) {
 /// One follower's `(f_lo, f_hi, ψ, φ)` from its parents' published `(f^lo, f^hi, φ)` and
 /// `γ`, with its own `m(k1 + k2) = bound` and attitude-error bound `θ_E`: the inequality
 /// of the [module docs](self).
+#[must_use]
 pub fn propagate(
     parents: &[(f64, f64, f64)],
     gamma: &[f64],
@@ -350,6 +353,7 @@ pub fn design_level_gains(
 /// assert!(theta > 0.0 && theta < std::f64::consts::PI);
 /// assert_eq!(attitude_bound_from_lyapunov(10.0, 0.5), std::f64::consts::PI); // no bound
 /// ```
+#[must_use]
 pub fn attitude_bound_from_lyapunov(v_r0: f64, alpha1: f64) -> f64 {
     let c = 2.0 * (-2.0 * v_r0 / alpha1).exp() - 1.0;
     if c.is_finite() && c > -1.0 {

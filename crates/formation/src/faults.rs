@@ -176,6 +176,7 @@ fn check(
 
 impl FaultConfig {
     /// True when no fault is injected.
+    #[must_use]
     pub fn is_off(&self) -> bool {
         self.sensor_noise.is_none()
             && self.rotor_limits.is_none()
@@ -185,6 +186,10 @@ impl FaultConfig {
     }
 
     /// Checks every entry against `graph`.
+    ///
+    /// # Errors
+    /// [`FaultError::InvalidValue`] naming the field of an entry out of range,
+    /// [`FaultError::NotAnEdge`] for a parent loss on an edge `graph` does not have.
     pub fn validate(&self, graph: &Graph) -> Result<(), FaultError> {
         if let Some(n) = &self.sensor_noise {
             let nn = "must be finite and ≥ 0";
@@ -252,6 +257,10 @@ impl FaultConfig {
 
 impl RotorLimits {
     /// The mixer with these limits.
+    ///
+    /// # Errors
+    /// [`FaultError::Mixer`] when [`vtol_dynamics::QuadMixer::new`] or its thrust limits refuse
+    /// the values.
     pub fn mixer<T: RealField + Copy>(&self) -> Result<QuadMixer<T>, FaultError> {
         let c = nalgebra::convert::<f64, T>;
         QuadMixer::new(

@@ -120,6 +120,9 @@ impl<T: RealField + Copy> Formation<T> {
 
     /// As [`Formation::new`], with messages passed through `link` (fault injection).
     /// The link is called sequentially for every live edge, level by level.
+    ///
+    /// # Errors
+    /// As [`Formation::new`].
     pub fn with_link(
         config: FormationConfig<T>,
         link: Box<dyn Link<T> + Send>,
@@ -176,6 +179,10 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
     /// follower flying `law` (any [`TrackingLaw`]) instead of the paper's controller: the
     /// configuration's `gains` and `f_min` are then not used. `law.params()` must be the
     /// fleet's `config.params`.
+    ///
+    /// # Errors
+    /// As [`Formation::new`], and [`FormationError::InvalidConfig`] (`law`) when
+    /// `law.params()` is not `config.params`.
     pub fn with_law(
         config: FormationConfig<T>,
         law: L,

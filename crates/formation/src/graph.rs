@@ -24,6 +24,7 @@ pub struct Edge {
 
 impl Edge {
     /// `child` receives from `parent` with weight 1.
+    #[must_use]
     pub fn new(child: usize, parent: usize) -> Self {
         Self {
             child,
@@ -263,22 +264,26 @@ impl Graph {
     }
 
     /// The number of followers `n`.
+    #[must_use]
     pub fn followers(&self) -> usize {
         self.followers
     }
 
     /// The number of nodes `n + 1` (leader included).
+    #[must_use]
     pub fn nodes(&self) -> usize {
         self.followers + 1
     }
 
     /// The number of edges.
+    #[must_use]
     pub fn edge_count(&self) -> usize {
         self.parent_list.len()
     }
 
     /// The parent set `N_i = { j | a_ij > 0 }` (Algorithm 1, step 1), sorted ascending.
     /// Empty for the leader and for an index out of range.
+    #[must_use]
     pub fn parents(&self, i: usize) -> &[usize] {
         self.row(i)
             .and_then(|r| self.parent_list.get(r))
@@ -286,6 +291,7 @@ impl Graph {
     }
 
     /// The weights `a_ij` aligned with [`Graph::parents`]`(i)`.
+    #[must_use]
     pub fn parent_weights(&self, i: usize) -> &[f64] {
         self.row(i)
             .and_then(|r| self.parent_weights.get(r))
@@ -293,6 +299,7 @@ impl Graph {
     }
 
     /// The nodes that receive from `j`, sorted ascending. Empty for an index out of range.
+    #[must_use]
     pub fn children(&self, j: usize) -> &[usize] {
         match (self.child_start.get(j), self.child_start.get(j + 1)) {
             (Some(&a), Some(&b)) => self.child_list.get(a..b).unwrap_or(&[]),
@@ -301,12 +308,14 @@ impl Graph {
     }
 
     /// `a_ij`, or `None` if `i` does not receive from `j`.
+    #[must_use]
     pub fn weight(&self, i: usize, j: usize) -> Option<f64> {
         let k = self.parents(i).binary_search(&j).ok()?;
         self.parent_weights(i).get(k).copied()
     }
 
     /// The edges, sorted by child then parent.
+    #[must_use]
     pub fn edges(&self) -> Vec<Edge> {
         (0..self.nodes())
             .flat_map(|i| {
@@ -323,6 +332,7 @@ impl Graph {
     }
 
     /// A topological order: every node comes after all its parents; starts with the leader.
+    #[must_use]
     pub fn topological_order(&self) -> &[usize] {
         &self.order
     }
@@ -330,21 +340,25 @@ impl Graph {
     /// The hierarchy level of every node (Assumption 2, Fig. 3): 0 for the leader,
     /// `1 + max` over the parents' levels otherwise (the longest path from the leader),
     /// so every parent sits in a strictly lower level.
+    #[must_use]
     pub fn levels(&self) -> &[usize] {
         &self.levels
     }
 
     /// The hierarchy level of node `i` (`None` out of range).
+    #[must_use]
     pub fn level(&self, i: usize) -> Option<usize> {
         self.levels.get(i).copied()
     }
 
     /// The number of levels, leader's included.
+    #[must_use]
     pub fn level_count(&self) -> usize {
         self.level_count
     }
 
     /// The nodes of each level, level 0 (the leader) first, each sorted ascending.
+    #[must_use]
     pub fn hierarchy(&self) -> Vec<Vec<usize>> {
         let mut out = vec![Vec::new(); self.level_count];
         for (i, &l) in self.levels.iter().enumerate() {

@@ -71,11 +71,13 @@ pub struct FollowerSetting {
 
 impl FollowerSetting {
     /// The initial state: at rest at `p_i(0)` with attitude `Θ_i(0)`.
+    #[must_use]
     pub fn initial_state(&self) -> VehicleState<f64> {
         VehicleState::at_rest(v3(self.position_m), attitude_deg(self.euler_deg))
     }
 
     /// `d_i0`.
+    #[must_use]
     pub fn offset(&self) -> Vector3<f64> {
         v3(self.offset_m)
     }
@@ -160,6 +162,7 @@ pub fn attitude_deg(euler_deg: [f64; 3]) -> nalgebra::Rotation3<f64> {
 /// assert_eq!((paper::vehicle().mass(), paper::vehicle().gravity()), (paper::MASS_KG, paper::GRAVITY_M_S2));
 /// assert_eq!(paper::gains().k1 + paper::gains().k2, paper::K1 + paper::K2);
 /// ```
+#[must_use]
 pub fn vehicle() -> VehicleParams<f64> {
     VehicleParams::new(
         MASS_KG,
@@ -170,6 +173,7 @@ pub fn vehicle() -> VehicleParams<f64> {
 }
 
 /// The Section V gains `k1, k2, α1, α2`.
+#[must_use]
 pub fn gains() -> Gains<f64> {
     Gains {
         k1: K1,
@@ -205,6 +209,7 @@ pub fn fig4_graph() -> Result<Graph, GraphError> {
 /// assert_eq!(s.velocity, vtol_so3::Vector3::from(paper::FORMATION_LEADER_VELOCITY_M_S));
 /// assert_eq!(s.attitude, paper::attitude_deg(paper::FORMATION_LEADER_EULER_DEG));
 /// ```
+#[must_use]
 pub fn formation_leader_state() -> VehicleState<f64> {
     let mut leader = VehicleState::at_rest(
         v3(FORMATION_LEADER_POSITION_M),
@@ -215,6 +220,7 @@ pub fn formation_leader_state() -> VehicleState<f64> {
 }
 
 /// Section V-B's leader inputs: `f0`, `τ0 = [a sin(w t), 0, a cos(w t)]`.
+#[must_use]
 pub fn formation_leader_schedule() -> SinusoidalTorque<f64> {
     SinusoidalTorque {
         thrust: FORMATION_LEADER_THRUST_N,

@@ -63,6 +63,7 @@ pub fn layered_swarm(
 /// assert_eq!((config.f_min, config.leader), (paper::F_MIN_N, paper::formation_leader_state()));
 /// # Ok::<(), vtol_formation::GraphError>(())
 /// ```
+#[must_use]
 pub fn flying_leader(
     graph: Graph,
     followers: Vec<VehicleState<f64>>,

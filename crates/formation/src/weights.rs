@@ -106,6 +106,7 @@ pub struct EdgeWeights {
 impl EdgeWeights {
     /// The values of follower `i`'s edges, in ascending parent order; empty for the leader
     /// and for an index out of range.
+    #[must_use]
     pub fn row(&self, i: usize) -> &[f64] {
         match (self.start.get(i), self.start.get(i + 1)) {
             (Some(&a), Some(&b)) => self.values.get(a..b).unwrap_or(&[]),
@@ -114,6 +115,7 @@ impl EdgeWeights {
     }
 
     /// The number of nodes covered (leader included).
+    #[must_use]
     pub fn nodes(&self) -> usize {
         self.start.len().saturating_sub(1)
     }
@@ -175,6 +177,7 @@ pub fn lambda_weights(graph: &Graph, config: &LambdaConfig) -> Result<EdgeWeight
 }
 
 /// `γ_ij` of eq. (30) for every edge, from the `λ_ij` of [`lambda_weights`].
+#[must_use]
 pub fn gamma_weights(lambda: &EdgeWeights) -> EdgeWeights {
     let mut values = lambda.values.clone();
     for i in 0..lambda.nodes() {

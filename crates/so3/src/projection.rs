@@ -93,6 +93,7 @@ pub fn rotation_from_matrix<T: RealField + Copy>(
 /// after 10⁶ `f64` steps) and of a rotation parsed from 17 digits, far below any matrix
 /// that is not meant as a rotation.
 #[inline]
+#[must_use]
 pub fn rotation_tolerance<T: RealField + Copy>() -> T {
     T::default_epsilon().sqrt()
 }
@@ -102,7 +103,8 @@ pub fn rotation_tolerance<T: RealField + Copy>() -> T {
 /// `det m = b₃ · (b₁ × b₂) > 0` (for an orthonormal `m`, `det = ±1`). About 30
 /// multiplications; NaN and ±∞ entries fail it.
 ///
-/// Errors, in this order: [`So3Error::NonFinite`] (`what` = "matrix"),
+/// # Errors
+/// In this order: [`So3Error::NonFinite`] (`what` = "matrix"),
 /// [`So3Error::NotOrthonormal`], [`So3Error::Reflection`]. `Ok` exactly when
 /// [`rotation_from_matrix`] with the same tolerance is `Ok` (up to the rounding of the
 /// deviation, which is computed from the same products).

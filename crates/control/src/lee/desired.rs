@@ -34,6 +34,10 @@ impl<T: RealField + Copy> DesiredAttitude<T> {
     /// [`ControlError::LeeVanishingThrustVector`] when `‖X‖ ≤ √ε` (not finite included);
     /// [`ControlError::LeeHeadingSingular`] when `‖b3d × b1d‖ ≤ √ε`: `b1d ∥ b3d`, where
     /// `R_d` is undefined (Lee 2010 assumes it never happens; no fallback is blended in).
+    ///
+    /// # Errors
+    /// [`ControlError::LeeVanishingThrustVector`] and [`ControlError::LeeHeadingSingular`] as
+    /// above.
     #[inline(always)]
     pub fn new(thrust_vector: &Jet3<T>, heading: &Jet3<T>) -> Result<Self, ControlError> {
         let b3 = thrust_vector

@@ -52,6 +52,9 @@ impl<T: RealField + Copy> LeeGains<T> {
 
     /// Checks that every gain is finite and `> 0`, naming the first that is not
     /// (`kx`, `kv`, `k_r[i]`, `k_omega[i]`).
+    ///
+    /// # Errors
+    /// [`ControlError::LeeInvalidGain`] naming the first gain that is not finite and `> 0`.
     pub fn validate(&self) -> Result<(), ControlError> {
         const K_R: [&str; 3] = ["k_r[0]", "k_r[1]", "k_r[2]"];
         const K_W: [&str; 3] = ["k_omega[0]", "k_omega[1]", "k_omega[2]"];

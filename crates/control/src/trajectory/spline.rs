@@ -131,6 +131,10 @@ fn validate<T: RealField + Copy>(
 impl<T: RealField + Copy> SepticSpline<T> {
     /// The spline of minimum snap through `values[i]` at `times[i]` (strictly increasing,
     /// at least 2), with the end condition `ends`; `field` names `values` in errors.
+    ///
+    /// # Errors
+    /// [`TrajectoryError`] for fewer than 2 knots, mismatched lengths, non-finite entries or
+    /// non-increasing times.
     pub fn new(
         times: &[T],
         values: &[[T; CHANNELS]],

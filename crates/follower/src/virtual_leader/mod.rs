@@ -252,6 +252,12 @@ impl<T: RealField + Copy> AttitudeJet<T> {
 /// `parents`, `lambda` (eq. (28), `lambda[0] = 1`) and `gamma` (eq. (30)) are in ascending
 /// parent order. The fleet shares `params` (`m`, `J`). Allocation-free.
 ///
+/// # Errors
+/// [`VirtualLeaderError::NoParents`], [`VirtualLeaderError::LengthMismatch`] (parents, `λ`,
+/// `γ`), [`VirtualLeaderError::FirstLambda`] (`λ_0 ≠ 1`),
+/// [`VirtualLeaderError::NonFiniteMessage`], or [`VirtualLeaderError::NonFinite`] when the
+/// result overflows.
+///
 /// # Example
 /// ```
 /// # use vtol_control::{Controller, Gains};
@@ -408,6 +414,9 @@ impl<'a, T: RealField + Copy> ParentView<'a, T> for Published<'a, T> {
 /// takes a straight-line path: with `γ = λ = 1` (28), (30) the sums have one term and the
 /// iteration (27) stops at the parent, so the virtual leader is the parent's own attitude,
 /// rates, leader estimate and feed-forward (Lemma 5), bit for bit what the loop gives.
+///
+/// # Errors
+/// As [`virtual_leader`].
 ///
 /// # Example
 /// ```
