@@ -3,7 +3,6 @@
 
 use std::path::{Path, PathBuf};
 
-use vtol::sim::atomic::write_atomic;
 use vtol::sim::output::{LOG_FILE, SCENARIO_FILE, SUMMARY_FILE};
 use vtol::sim::{Log, RunError, Scenario, SimError, Summary, run_scenario_text};
 
@@ -83,28 +82,6 @@ fn a_cancelled_run_writes_nothing() {
         "{result:?}"
     );
     assert!(!dir.exists(), "a failed run created its output folder");
-}
-
-#[test]
-fn atomic_write_replaces_whole_and_cleans_up() {
-    let dir = fresh_dir("atomic");
-    std::fs::create_dir_all(&dir).unwrap_or_default();
-    let path = dir.join("file.txt");
-    write_atomic(&path, b"old contents").unwrap_or_else(|e| panic!("{e}"));
-    write_atomic(&path, b"new").unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(std::fs::read(&path).unwrap_or_default(), b"new");
-    assert_eq!(names(&dir), ["file.txt"]);
-    // A target that cannot be replaced (a non-empty folder) fails, leaves it intact and
-    // removes the temporary file.
-    let blocked = dir.join("blocked");
-    std::fs::create_dir_all(blocked.join("inner")).unwrap_or_default();
-    assert!(write_atomic(&blocked, b"data").is_err());
-    assert!(blocked.join("inner").is_dir());
-    assert_eq!(names(&dir), ["blocked", "file.txt"]);
-    // A folder that does not exist: error, nothing created.
-    assert!(write_atomic(&dir.join("missing").join("f.txt"), b"x").is_err());
-    assert!(!dir.join("missing").exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -136,24 +136,33 @@ fn flying_leader_is_the_section_v_b_configuration() {
         .map(FollowerSetting::offset)
         .collect();
     let cfg = vtol::formation::flying_leader(graph, followers, offsets);
-    let from_file = vtol::sim::setup::config_with(
-        &s,
-        vtol::sim::setup::follower_states(&s).unwrap_or_else(|e| panic!("{e}")),
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(cfg.params, from_file.params);
-    assert_eq!(cfg.gains, from_file.gains);
-    assert_eq!(cfg.f_min, from_file.f_min);
-    assert_eq!(cfg.leader, from_file.leader);
-    assert_eq!(cfg.followers, from_file.followers);
-    assert_eq!(cfg.offsets, from_file.offsets);
-    assert_eq!(cfg.graph.edges(), from_file.graph.edges());
-    // The schedules agree at a few instants (boxed trait objects: compare their inputs).
-    for t in [0.0, 1.0, 37.5, 60.0] {
-        assert_eq!(
-            cfg.schedule.inputs(t),
-            from_file.schedule.inputs(t),
-            "t = {t}"
-        );
+    let mut ours = vtol::formation::Formation::new(cfg).unwrap_or_else(|e| panic!("{e}"));
+    // The simulator's own formation of the file (the real API, as `vtol-sim run` builds it).
+    let mut from_file = vtol::sim::setup::build(&s).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(ours.params(), from_file.params());
+    assert_eq!(ours.law().gains(), from_file.law().gains());
+    assert_eq!(ours.law().f_min(), from_file.law().f_min());
+    assert_eq!(ours.states(), from_file.states());
+    assert_eq!(ours.offsets(), from_file.offsets());
+    assert_eq!(ours.graph().edges(), from_file.graph().edges());
+    assert_eq!(
+        (ours.kinematics(), ours.method(), ours.control_mode()),
+        (
+            from_file.kinematics(),
+            from_file.method(),
+            from_file.control_mode()
+        )
+    );
+    for i in 1..=ours.followers() {
+        assert_eq!(ours.lambda(i), from_file.lambda(i), "follower {i}");
     }
+    // The leader schedules and everything else agree: the same states, bit for bit, after
+    // 2 s at the file's step (the leader's torque schedule is sampled at every stage).
+    let dt = s.simulation.integrator.step_s;
+    for _ in 0..2000 {
+        ours.step(dt).unwrap_or_else(|e| panic!("{e}"));
+        from_file.step(dt).unwrap_or_else(|e| panic!("{e}"));
+    }
+    assert_eq!(ours.leader_inputs(), from_file.leader_inputs());
+    assert_eq!(ours.states(), from_file.states());
 }

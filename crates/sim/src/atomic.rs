@@ -114,3 +114,48 @@ where
         .map(|f| f.strip_prefix(&tmp).map_or(f.clone(), |rel| dir.join(rel)))
         .collect())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fresh_dir(tag: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("vtol-atomic-{}-{tag}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        dir
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .map(|rd| {
+                rd.filter_map(|e| e.ok())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn atomic_write_replaces_whole_and_cleans_up() {
+        let dir = fresh_dir("atomic");
+        std::fs::create_dir_all(&dir).unwrap_or_default();
+        let path = dir.join("file.txt");
+        write_atomic(&path, b"old contents").unwrap_or_else(|e| panic!("{e}"));
+        write_atomic(&path, b"new").unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(std::fs::read(&path).unwrap_or_default(), b"new");
+        assert_eq!(names(&dir), ["file.txt"]);
+        // A target that cannot be replaced (a non-empty folder) fails, leaves it intact and
+        // removes the temporary file.
+        let blocked = dir.join("blocked");
+        std::fs::create_dir_all(blocked.join("inner")).unwrap_or_default();
+        assert!(write_atomic(&blocked, b"data").is_err());
+        assert!(blocked.join("inner").is_dir());
+        assert_eq!(names(&dir), ["blocked", "file.txt"]);
+        // A folder that does not exist: error, nothing created.
+        assert!(write_atomic(&dir.join("missing").join("f.txt"), b"x").is_err());
+        assert!(!dir.join("missing").exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

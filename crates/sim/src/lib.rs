@@ -5,7 +5,7 @@
 //! it once per run (checking Theorem 1 through the controller and Lemma 4's domain);
 //! [`runner`] steps it (Algorithm 1) and records every agent's state, inputs and errors;
 //! [`output`] writes a CSV log, a JSON summary and the paper's figures (Figs. 5–8 and
-//! 9–12, [`plot`]), each atomically ([`atomic`]); [`pipeline`] chains them; [`sweep`]
+//! 9–12, [`plot`]), each atomically (`atomic`); [`pipeline`] chains them; [`sweep`]
 //! runs Monte Carlo studies. Imports go one way: `error` ← `scenario` ← `setup` ←
 //! `runner` ← `pipeline`, and `atomic` ← `plot` ← `output` ← `pipeline`; nothing
 //! imports `pipeline` or `sweep`.
@@ -16,7 +16,7 @@
 #![warn(missing_docs)]
 
 pub mod animate;
-pub mod atomic;
+mod atomic;
 pub mod error;
 pub mod log;
 pub mod output;

@@ -1,5 +1,5 @@
 //! Writing a finished run to disk: `scenario.toml` (the scenario as run), `log.csv`,
-//! `summary.json` and the figures, each atomically ([`crate::atomic`]).
+//! `summary.json` and the figures, each atomically (temporary sibling, then rename).
 
 use std::path::{Path, PathBuf};
 
@@ -26,8 +26,9 @@ pub struct Written {
 
 /// Writes a finished run into `dir`, as the scenario's `output` table asks: the scenario
 /// copy always, then the CSV log, the JSON summary and the figures. The folder appears
-/// whole or not at all ([`replace_dir_atomic`]): an earlier run there is replaced only
-/// once the new one is complete, and none of its files (an old `log.csv`) survive.
+/// whole or not at all (written to a temporary sibling folder, then renamed): an earlier
+/// run there is replaced only once the new one is complete, and none of its files (an
+/// old `log.csv`) survive.
 pub fn write_run(
     dir: &Path,
     scenario: &Scenario,

@@ -1,7 +1,7 @@
 //! Runs a [`Scenario`]: steps the [`Formation`] built from it ([`crate::setup::build`],
 //! Algorithm 1) over the horizon and records every agent at the log rate into a [`Log`]
 //! sized before the run, plus per-step extremes of each follower's inputs
-//! ([`StepExtrema`]).
+//! (`StepExtrema`).
 //!
 //! The stepping loop does not allocate: the log, the state snapshot and the extremes are
 //! allocated once before it.

@@ -100,7 +100,7 @@ fn first_step_error(e: FormationError) -> ScenarioError {
 }
 
 /// The initial states of the scenario's followers, in index order.
-pub fn follower_states(s: &Scenario) -> Result<Vec<VehicleState<f64>>, ScenarioError> {
+pub(crate) fn follower_states(s: &Scenario) -> Result<Vec<VehicleState<f64>>, ScenarioError> {
     s.followers
         .iter()
         .enumerate()
@@ -110,7 +110,7 @@ pub fn follower_states(s: &Scenario) -> Result<Vec<VehicleState<f64>>, ScenarioE
 
 /// The formation configuration (Algorithm 1's inputs) of a scenario whose followers start
 /// from `followers` instead of the scenario's own initial states (a sweep sample).
-pub fn config_with(
+pub(crate) fn config_with(
     s: &Scenario,
     followers: Vec<VehicleState<f64>>,
 ) -> Result<FormationConfig<f64>, ScenarioError> {
@@ -180,7 +180,10 @@ pub fn check_runnable(s: &Scenario) -> Result<(), ScenarioError> {
 /// Checks what the first integrator step would refuse: every agent's rotation over one
 /// step, `|ω(0)|·dt`, below π ([`crate::scenario::check::check_first_rotation`]; the
 /// scenario's own states are checked by `validate`, a sweep's drawn states here).
-pub fn check_first_step(s: &Scenario, formation: &Formation<f64>) -> Result<(), ScenarioError> {
+pub(crate) fn check_first_step(
+    s: &Scenario,
+    formation: &Formation<f64>,
+) -> Result<(), ScenarioError> {
     let dt = s.simulation.integrator.step_s;
     for (a, state) in formation.states().iter().enumerate() {
         let path = if a == 0 {
@@ -195,7 +198,7 @@ pub fn check_first_step(s: &Scenario, formation: &Formation<f64>) -> Result<(), 
 
 /// Checks every follower's `E(0) = R_c(0)ᵀR(0)` against Lemma 4's `D = {tr E > −1}` with
 /// the margin [`DOMAIN_MARGIN`] (the formation has evaluated its control law at `t0`).
-pub fn check_domain(formation: &Formation<f64>) -> Result<(), ScenarioError> {
+pub(crate) fn check_domain(formation: &Formation<f64>) -> Result<(), ScenarioError> {
     let outputs = formation
         .outputs()
         .map_err(|e| ScenarioError::invalid("followers", &e.to_string()))?;

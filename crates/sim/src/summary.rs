@@ -61,7 +61,7 @@ fn is_zero(x: &u64) -> bool {
 /// Extremes of one follower's inputs, tracked at every integrator step by the runner
 /// (finer than the log).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StepExtrema {
+pub(crate) struct StepExtrema {
     /// Largest thrust, N.
     pub peak_thrust: f64,
     /// Smallest thrust, N.
@@ -214,7 +214,7 @@ impl Summary {
 
 /// Inputs of [`summarise`] that are not in the log.
 #[derive(Debug, Clone)]
-pub struct SummaryContext<'a> {
+pub(crate) struct SummaryContext<'a> {
     /// Scenario name.
     pub scenario: &'a str,
     /// Scenario description.
@@ -237,7 +237,7 @@ pub struct SummaryContext<'a> {
 
 /// Computes every follower's figures from the log and the per-step extrema
 /// (`extrema[i - 1]` for follower i).
-pub fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtrema]) -> Summary {
+pub(crate) fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtrema]) -> Summary {
     let followers = (1..log.agents())
         .map(|i| {
             let mut convergence = None;
@@ -294,7 +294,7 @@ pub fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtrema]) -
 /// The first non-finite figure of a run: the vehicle (`leader`, `follower i`, `run`),
 /// the quantity (a CSV column or a summary field), its value and the log time (`None`
 /// for a summary figure). A run with one is refused ([`crate::RunError::NonFinite`]).
-pub fn first_non_finite(
+pub(crate) fn first_non_finite(
     log: &Log,
     summary: &Summary,
 ) -> Option<(String, String, f64, Option<f64>)> {
@@ -306,7 +306,7 @@ pub fn first_non_finite(
         }
     };
     for row in log.rows() {
-        let columns: [(&str, &[f64]); 11] = [
+        let columns: [(&str, &[f64]); 16] = [
             ("t_s", core::slice::from_ref(&row.t)),
             ("p_m", &row.p),
             ("v_m_s", &row.v),
@@ -318,6 +318,11 @@ pub fn first_non_finite(
             ("e_att_deg", core::slice::from_ref(&row.attitude_error_deg)),
             ("e_v_m_s", &row.velocity_error),
             ("e_omega_rad_s", &row.rate_error),
+            ("rc_q", &row.commanded_attitude),
+            ("e_e", &row.e_e),
+            ("lyap_v_p", core::slice::from_ref(&row.v_p)),
+            ("lyap_v_r", core::slice::from_ref(&row.v_r)),
+            ("f_margin_21_n", core::slice::from_ref(&row.thrust_margin)),
         ];
         for (name, xs) in columns {
             for (k, &x) in xs.iter().enumerate() {
@@ -440,5 +445,75 @@ mod tests {
         assert!((x.min_upper_margin - (78.02 - 80.0)).abs() < 1e-9);
         assert!((x.min_lower_margin - (40.0 - 8.58)).abs() < 1e-9);
         assert_eq!(x.fallback_steps, 1);
+    }
+
+    #[test]
+    fn a_non_finite_figure_is_found_and_named() {
+        let short = include_str!("../../../scenarios/paper_formation.toml")
+            .replacen("duration_s = 60.0", "duration_s = 0.5", 1)
+            .replacen("step_s = 0.001", "step_s = 0.01", 1);
+        let s = crate::Scenario::from_toml_str(&short).expect("parse");
+        let run = crate::run(&s).expect("short paper run");
+        assert_eq!(first_non_finite(&run.log, &run.summary), None);
+
+        // A torque of follower 2 in the log at its second instant.
+        let mut log = Log::with_capacity(run.log.agents(), run.log.instants());
+        let target = run
+            .log
+            .rows()
+            .iter()
+            .position(|r| r.agent == 2 && r.t > 0.0)
+            .expect("a row of follower 2 after t = 0");
+        for (k, row) in run.log.rows().iter().enumerate() {
+            let mut row = *row;
+            if k == target {
+                row.torque[2] = f64::INFINITY;
+            }
+            log.push(row);
+        }
+        let t = run.log.rows()[target].t;
+        assert_eq!(
+            first_non_finite(&log, &run.summary),
+            Some((
+                "follower 2".to_string(),
+                "tau_n_m[2]".to_string(),
+                f64::INFINITY,
+                Some(t)
+            ))
+        );
+
+        // A diagnostics column (V_p of follower 1 at t = 0) is checked like the others.
+        let mut log = Log::with_capacity(run.log.agents(), run.log.instants());
+        for row in run.log.rows() {
+            let mut row = *row;
+            if row.agent == 1 && row.t == 0.0 {
+                row.v_p = f64::NAN;
+            }
+            log.push(row);
+        }
+        let found = first_non_finite(&log, &run.summary).expect("found");
+        assert_eq!(
+            (found.0.as_str(), found.1.as_str(), found.3),
+            ("follower 1", "lyap_v_p", Some(0.0))
+        );
+
+        // `peak_torque_n_m = inf` in the summary (serialised as `null` before).
+        let mut summary = run.summary.clone();
+        summary.followers[0].peak_torque_n_m = f64::INFINITY;
+        let found = first_non_finite(&run.log, &summary).expect("found");
+        assert_eq!(
+            (found.0.as_str(), found.1.as_str()),
+            ("follower 1", "peak_torque_n_m")
+        );
+        let e = crate::RunError::NonFinite {
+            vehicle: found.0,
+            quantity: found.1,
+            value: found.2,
+            time_s: found.3,
+        };
+        assert_eq!(
+            e.to_string(),
+            "follower 1: peak_torque_n_m is inf in the summary: the run diverged"
+        );
     }
 }

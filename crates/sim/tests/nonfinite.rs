@@ -1,11 +1,11 @@
 //! Hardening, "non-finite results reported as success": numbers beyond the
 //! physically meaningful limits of `scenario::check` are refused at validation with the
-//! limit named, and a run whose log or summary holds NaN/inf is an error naming the
-//! vehicle and the quantity, never `Ok`.
+//! limit named. (That a run whose log or summary holds NaN/inf is an error naming the
+//! vehicle and the quantity, never `Ok`, is tested with the search itself, in
+//! `summary.rs`.)
 
+use vtol_sim::Scenario;
 use vtol_sim::scenario::check::MAX_LENGTH_M;
-use vtol_sim::summary::first_non_finite;
-use vtol_sim::{RunError, Scenario};
 
 const PAPER: &str = include_str!("../../../scenarios/paper_formation.toml");
 
@@ -75,59 +75,4 @@ fn numbers_at_the_limits_are_accepted() {
     .expect("parse");
     s.validate()
         .expect("a position of exactly MAX_LENGTH_M is valid");
-}
-
-#[test]
-fn a_non_finite_figure_is_found_and_named() {
-    let short = PAPER
-        .replacen("duration_s = 60.0", "duration_s = 0.5", 1)
-        .replacen("step_s = 0.001", "step_s = 0.01", 1);
-    let s = Scenario::from_toml_str(&short).expect("parse");
-    let run = vtol_sim::run(&s).expect("short paper run");
-    assert_eq!(first_non_finite(&run.log, &run.summary), None);
-
-    // A torque of follower 2 in the log at its second instant.
-    let mut log = vtol_sim::Log::with_capacity(run.log.agents(), run.log.instants());
-    let target = run
-        .log
-        .rows()
-        .iter()
-        .position(|r| r.agent == 2 && r.t > 0.0)
-        .expect("a row of follower 2 after t = 0");
-    for (k, row) in run.log.rows().iter().enumerate() {
-        let mut row = *row;
-        if k == target {
-            row.torque[2] = f64::INFINITY;
-        }
-        log.push(row);
-    }
-    let t = run.log.rows()[target].t;
-    assert_eq!(
-        first_non_finite(&log, &run.summary),
-        Some((
-            "follower 2".to_string(),
-            "tau_n_m[2]".to_string(),
-            f64::INFINITY,
-            Some(t)
-        ))
-    );
-
-    // `peak_torque_n_m = inf` in the summary (serialised as `null` before).
-    let mut summary = run.summary.clone();
-    summary.followers[0].peak_torque_n_m = f64::INFINITY;
-    let found = first_non_finite(&run.log, &summary).expect("found");
-    assert_eq!(
-        (found.0.as_str(), found.1.as_str()),
-        ("follower 1", "peak_torque_n_m")
-    );
-    let e = RunError::NonFinite {
-        vehicle: found.0,
-        quantity: found.1,
-        value: found.2,
-        time_s: found.3,
-    };
-    assert_eq!(
-        e.to_string(),
-        "follower 1: peak_torque_n_m is inf in the summary: the run diverged"
-    );
 }
