@@ -24,6 +24,7 @@ pub struct Edge {
 
 impl Edge {
     /// `child` receives from `parent` with weight 1.
+    #[must_use]
     pub fn new(child: usize, parent: usize) -> Self {
         Self {
             child,
@@ -131,6 +132,30 @@ impl Graph {
     /// weights, no duplicate edges, no parent for the leader, at least one parent for every
     /// follower, no directed cycle (Assumption 2). Together these guarantee a path from
     /// the leader to every follower.
+    ///
+    /// # Errors
+    /// The first failed check, as a [`GraphError`] naming the edge or node.
+    ///
+    /// # Example
+    /// The graph of Fig. 4: followers 1 and 2 receive from the leader, 3 from both.
+    /// ```
+    /// use vtol_formation::{Edge, Graph, GraphError};
+    ///
+    /// let edges = [Edge::new(1, 0), Edge::new(2, 0), Edge::new(3, 1), Edge::new(3, 2)];
+    /// let g = Graph::new(3, &edges)?;
+    /// assert_eq!((g.nodes(), g.edge_count()), (4, 4));
+    /// assert_eq!((g.parents(3), g.children(0)), (&[1, 2][..], &[1, 2][..]));
+    /// assert_eq!((g.level(3), g.level_count()), (Some(2), 3));
+    /// assert_eq!(g.hierarchy(), vec![vec![0], vec![1, 2], vec![3]]);
+    /// assert_eq!(g.topological_order()[0], 0);
+    /// assert_eq!(g.weight(3, 1), Some(1.0));
+    /// assert_eq!(g.edges(), edges.to_vec());
+    /// // A cycle 1 → 2 → 1 breaks Assumption 2.
+    /// let cycle = [Edge::new(1, 0), Edge::new(1, 2), Edge::new(2, 1)];
+    /// assert!(Graph::new(2, &cycle).is_err());
+    /// assert!(matches!(Graph::new(1, &[Edge::new(1, 1)]), Err(GraphError::SelfLoop { .. })));
+    /// # Ok::<(), GraphError>(())
+    /// ```
     pub fn new(followers: usize, edges: &[Edge]) -> Result<Self, GraphError> {
         let nodes = followers + 1;
         for e in edges {
@@ -239,22 +264,26 @@ impl Graph {
     }
 
     /// The number of followers `n`.
+    #[must_use]
     pub fn followers(&self) -> usize {
         self.followers
     }
 
     /// The number of nodes `n + 1` (leader included).
+    #[must_use]
     pub fn nodes(&self) -> usize {
         self.followers + 1
     }
 
     /// The number of edges.
+    #[must_use]
     pub fn edge_count(&self) -> usize {
         self.parent_list.len()
     }
 
     /// The parent set `N_i = { j | a_ij > 0 }` (Algorithm 1, step 1), sorted ascending.
     /// Empty for the leader and for an index out of range.
+    #[must_use]
     pub fn parents(&self, i: usize) -> &[usize] {
         self.row(i)
             .and_then(|r| self.parent_list.get(r))
@@ -262,6 +291,7 @@ impl Graph {
     }
 
     /// The weights `a_ij` aligned with [`Graph::parents`]`(i)`.
+    #[must_use]
     pub fn parent_weights(&self, i: usize) -> &[f64] {
         self.row(i)
             .and_then(|r| self.parent_weights.get(r))
@@ -269,6 +299,7 @@ impl Graph {
     }
 
     /// The nodes that receive from `j`, sorted ascending. Empty for an index out of range.
+    #[must_use]
     pub fn children(&self, j: usize) -> &[usize] {
         match (self.child_start.get(j), self.child_start.get(j + 1)) {
             (Some(&a), Some(&b)) => self.child_list.get(a..b).unwrap_or(&[]),
@@ -277,12 +308,14 @@ impl Graph {
     }
 
     /// `a_ij`, or `None` if `i` does not receive from `j`.
+    #[must_use]
     pub fn weight(&self, i: usize, j: usize) -> Option<f64> {
         let k = self.parents(i).binary_search(&j).ok()?;
         self.parent_weights(i).get(k).copied()
     }
 
     /// The edges, sorted by child then parent.
+    #[must_use]
     pub fn edges(&self) -> Vec<Edge> {
         (0..self.nodes())
             .flat_map(|i| {
@@ -299,6 +332,7 @@ impl Graph {
     }
 
     /// A topological order: every node comes after all its parents; starts with the leader.
+    #[must_use]
     pub fn topological_order(&self) -> &[usize] {
         &self.order
     }
@@ -306,21 +340,25 @@ impl Graph {
     /// The hierarchy level of every node (Assumption 2, Fig. 3): 0 for the leader,
     /// `1 + max` over the parents' levels otherwise (the longest path from the leader),
     /// so every parent sits in a strictly lower level.
+    #[must_use]
     pub fn levels(&self) -> &[usize] {
         &self.levels
     }
 
     /// The hierarchy level of node `i` (`None` out of range).
+    #[must_use]
     pub fn level(&self, i: usize) -> Option<usize> {
         self.levels.get(i).copied()
     }
 
     /// The number of levels, leader's included.
+    #[must_use]
     pub fn level_count(&self) -> usize {
         self.level_count
     }
 
     /// The nodes of each level, level 0 (the leader) first, each sorted ascending.
+    #[must_use]
     pub fn hierarchy(&self) -> Vec<Vec<usize>> {
         let mut out = vec![Vec::new(); self.level_count];
         for (i, &l) in self.levels.iter().enumerate() {
@@ -373,6 +411,18 @@ fn find_cycle(remaining: &[usize], parent_start: &[usize], parent_list: &[usize]
 /// `ℓ ≥ 2` receives from one random node of level `ℓ − 1` (which fixes its level) and from
 /// up to `max_parents − 1` further distinct random nodes of any lower level, the leader
 /// included. The same seed always gives the same graph.
+///
+/// # Errors
+/// [`GraphError::InvalidLayout`] for a zero `width` or `max_parents`.
+///
+/// # Example
+/// ```
+/// let g = vtol_formation::layered(10, 3, 2, 42)?;
+/// assert_eq!((g.followers(), g.level_count()), (10, 5)); // ⌈10/3⌉ levels + the leader's
+/// assert!((1..=10).all(|i| !g.parents(i).is_empty() && g.parents(i).len() <= 2));
+/// assert_eq!(g, vtol_formation::layered(10, 3, 2, 42)?); // the seed fixes the graph
+/// # Ok::<(), vtol_formation::GraphError>(())
+/// ```
 pub fn layered(
     followers: usize,
     width: usize,
