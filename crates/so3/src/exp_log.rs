@@ -58,8 +58,10 @@ pub(crate) fn exp_coefficients<T: RealField + Copy>(theta2: T) -> (T, T) {
 /// products of their closed forms (`θ²`, `θ⁵`, `(1 − cos θ)/θ² · ω ωᵀ`) overflow or
 /// underflow long before `f64::MAX` (`‖ω‖² = ∞` from ‖ω‖ ≈ 1.3e154, `θ⁵` from 1e61). No
 /// realistic input gets here (the integrators refuse increments ≥ π); the branch makes the
-/// documented domain, every finite vector, true. One comparison on the closed-form branch
-/// only; the series branch (the integrators') is untouched.
+/// documented domain, every finite vector, true. On the hot path it costs one comparison:
+/// the branch itself is a cold, out-of-line function taking the vector's entries by value
+/// (a reference would keep the vector in memory in every caller `exp` is inlined into;
+/// see docs/performance.md, "The formation step after the split").
 pub(crate) const LARGE_ANGLE_SQ: f64 = 1e16;
 
 /// `θ² ≥ LARGE_ANGLE_SQ` (also when `θ²` overflowed to +∞; callers test the vector for
@@ -132,18 +134,32 @@ impl<T: RealField + Copy> LargeAngle<T> {
 /// assert!((r * Vector3::x() - Vector3::y()).norm() < 1e-15);
 /// ```
 #[must_use]
-#[inline]
+#[inline(always)]
 pub fn exp<T: RealField + Copy>(omega: &Vector3<T>) -> Rotation3<T> {
     let theta2 = omega.norm_squared();
-    let cut: T = c(EXP_SERIES_ANGLE);
-    if theta2 >= cut * cut && is_large(theta2) && all_finite(omega) {
+    if is_large(theta2) {
+        // By value: a reference would make `omega` escape and keep it in memory on the
+        // hot path of every caller `exp` is inlined into.
+        return exp_large(omega.x, omega.y, omega.z, theta2);
+    }
+    let (a, b) = exp_coefficients(theta2);
+    rodrigues(omega, a, b)
+}
+
+/// [`exp`] for `θ² ≥ LARGE_ANGLE_SQ` (`ω = (x, y, z)`), out of line and cold, so that the
+/// ordinary branches of `exp` stay as cheap as before the branch existed.
+#[cold]
+#[inline(never)]
+fn exp_large<T: RealField + Copy>(x: T, y: T, z: T, theta2: T) -> Rotation3<T> {
+    let omega = Vector3::new(x, y, z);
+    if all_finite(&omega) {
         // θ > 1e8 rad: the unit axis and (sin θ, cos θ) without overflow.
-        let large = LargeAngle::new(omega);
+        let large = LargeAngle::new(&omega);
         let (sin, cos) = large.sin_cos;
         return rodrigues(&large.axis, sin, T::one() - cos);
     }
     let (a, b) = exp_coefficients(theta2);
-    rodrigues(omega, a, b)
+    rodrigues(&omega, a, b)
 }
 
 /// The rotation angle `θ ∈ [0, π]` of `r` from `sin θ = ‖(R − Rᵀ)^∨‖/2` and

@@ -184,14 +184,13 @@ pub fn right_jacobian_inv<T: RealField + Copy>(u: &Vector3<T>) -> Matrix3<T> {
 #[must_use]
 #[inline]
 pub fn right_jacobian_inv_mul<T: RealField + Copy>(u: &Vector3<T>, v: &Vector3<T>) -> Vector3<T> {
-    let uv = u.cross(v);
     let theta2 = u.norm_squared();
-    if theta2 < c(SERIES_ANGLE * SERIES_ANGLE) || !is_large(theta2) || !all_finite(u) {
-        return v + uv * c::<T>(0.5) + u.cross(&uv) * coeff_d(theta2);
+    if is_large(theta2) {
+        // By value, for the reason given in `exp`.
+        return large::right_jacobian_inv_mul([u.x, u.y, u.z], [v.x, v.y, v.z], theta2);
     }
-    let large = LargeAngle::new(u);
-    let n = large.axis;
-    v + uv * c::<T>(0.5) + n.cross(&n.cross(v)) * large::d_theta2(&large)
+    let uv = u.cross(v);
+    v + uv * c::<T>(0.5) + u.cross(&uv) * coeff_d(theta2)
 }
 
 /// Inverse left Jacobian `J_l⁻¹(u) = J_r⁻¹(−u)`.
@@ -249,7 +248,7 @@ mod large {
 
     use crate::exp_log::LargeAngle;
     use crate::hat::hat;
-    use crate::scalar::c;
+    use crate::scalar::{all_finite, c};
 
     /// `J_r = I − (Bθ) n̂ + (Cθ²) n̂²`.
     pub(super) fn right_jacobian<T: RealField + Copy>(large: &LargeAngle<T>) -> Matrix3<T> {
@@ -258,6 +257,25 @@ mod large {
         let n = hat(&large.axis);
         let one = T::one();
         Matrix3::identity() - n * ((one - cos) * inv) + n * n * (one - sin * inv)
+    }
+
+    /// [`super::right_jacobian_inv_mul`] for `θ² ≥ LARGE_ANGLE_SQ`, out of line (cold), so
+    /// that the ordinary branch stays small enough to be inlined into the integrators.
+    #[cold]
+    #[inline(never)]
+    pub(super) fn right_jacobian_inv_mul<T: RealField + Copy>(
+        [ux, uy, uz]: [T; 3],
+        [vx, vy, vz]: [T; 3],
+        theta2: T,
+    ) -> Vector3<T> {
+        let (u, v) = (&Vector3::new(ux, uy, uz), &Vector3::new(vx, vy, vz));
+        let uv = u.cross(v);
+        if !all_finite(u) {
+            return v + uv * c::<T>(0.5) + u.cross(&uv) * super::coeff_d(theta2);
+        }
+        let large = LargeAngle::new(u);
+        let n = large.axis;
+        v + uv * c::<T>(0.5) + n.cross(&n.cross(v)) * d_theta2(&large)
     }
 
     /// `Dθ² = 1 − (θ/2) cos(θ/2)/sin(θ/2)`: of size up to `θ/2 · |cot(θ/2)|`, so it can
