@@ -26,13 +26,13 @@
 //! exact: `ċ = ψ̇ e3 × c`, `c̈ = ψ̈ e3 × c − ψ̇² c`, and the jets of the cross products
 //! and normalisations ([`Jet3`]).
 
-use nalgebra::{RealField, Vector3};
-use vtol_dynamics::VehicleParams;
+use nalgebra::{Matrix3, RealField, Rotation3, Vector3};
+use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState};
 use vtol_so3::to_f64;
 
 use crate::error::ControlError;
 use crate::intermediate::min_norm;
-use crate::jet::Jet3;
+use crate::jet::{Jet3, ScalarJet};
 use crate::reference::TrackingReference;
 
 /// The flat outputs of the VTOL model at one instant: position `x_d` with its first four
@@ -105,38 +105,7 @@ impl<T: RealField + Copy> TrackingReference<T> {
                 what: "flat outputs",
             });
         }
-        let g = params.gravity();
-        let a_ff = Jet3::new(
-            Vector3::new(
-                -flat.acceleration.x,
-                -flat.acceleration.y,
-                g - flat.acceleration.z,
-            ),
-            -flat.jerk,
-            -flat.snap,
-        );
-        let eps = min_norm::<T>();
-        let b3 = a_ff
-            .normalize(eps)
-            .ok_or(ControlError::DegenerateFlatOutputs {
-                what: "thrust acceleration g e3 - acceleration (free fall)",
-                norm: to_f64(a_ff.value.norm()),
-            })?
-            .unit;
-        let (s, c) = flat.yaw.sin_cos();
-        let (w, w_dot) = (flat.yaw_rate, flat.yaw_acceleration);
-        let dir = Vector3::new(c, s, T::zero());
-        let perp = Vector3::new(-s, c, T::zero());
-        let yaw_dir = Jet3::new(dir, perp * w, perp * w_dot - dir * (w * w));
-        let b2_raw = b3.cross(&yaw_dir);
-        let b2 = b2_raw
-            .normalize(eps)
-            .ok_or(ControlError::DegenerateFlatOutputs {
-                what: "yaw direction parallel to the thrust axis",
-                norm: to_f64(b2_raw.value.norm()),
-            })?
-            .unit;
-        let b1 = b2.cross(&b3);
+        let Frame { a_ff, b1, .. } = frame(params, flat)?;
         Ok(Self {
             position: flat.position,
             velocity: flat.velocity,
@@ -148,4 +117,117 @@ impl<T: RealField + Copy> TrackingReference<T> {
             heading_ddot: b1.ddot,
         })
     }
+}
+
+impl<T: RealField + Copy> FlatOutputs<T> {
+    /// The leader (2) that flies these flat outputs exactly, in closed form: its state
+    /// `(p, v, R, ω)` and inputs `(f, ḟ, f̈, τ)` for the vehicle `params`.
+    ///
+    /// `R = [b1d, b2d, b3d]` (the frame of [`TrackingReference::from_flat`], so the
+    /// reference [`TrackingReference::from_leader`] makes of the result is `from_flat`'s up
+    /// to rounding); `f = m‖a_ff‖` with `ḟ`, `f̈` the rates of the norm, so that
+    /// `v̇ = g e3 − (f/m) R e3 = ẍ_d` (2); `ω = (b3·ḃ2, b1·ḃ3, b2·ḃ1)`, the vee of
+    /// `RᵀṘ`, and `ω̇ = (ḃ3·ḃ2 + b3·b̈2, ḃ1·ḃ3 + b1·b̈3, ḃ2·ḃ1 + b2·b̈1)`, the vee of
+    /// `ṘᵀṘ + RᵀR̈`; `τ = J ω̇ − (J ω) × ω` inverts (1)'s rotational dynamics. Errors as
+    /// [`TrackingReference::from_flat`].
+    pub fn leader(
+        &self,
+        params: &VehicleParams<T>,
+    ) -> Result<(VehicleState<T>, LeaderInputs<T>), ControlError> {
+        if !self.is_finite() {
+            return Err(ControlError::NonFinite {
+                what: "flat outputs",
+            });
+        }
+        let Frame {
+            thrust, b1, b2, b3, ..
+        } = frame(params, self)?;
+        let rate = Vector3::new(
+            b3.value.dot(&b2.dot),
+            b1.value.dot(&b3.dot),
+            b2.value.dot(&b1.dot),
+        );
+        let accel = Vector3::new(
+            b3.dot.dot(&b2.dot) + b3.value.dot(&b2.ddot),
+            b1.dot.dot(&b3.dot) + b1.value.dot(&b3.ddot),
+            b2.dot.dot(&b1.dot) + b2.value.dot(&b1.ddot),
+        );
+        let j_w = params.inertia_mul(&rate);
+        let torque = params.inertia_mul(&accel) - j_w.cross(&rate);
+        let attitude = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+            b1.value, b2.value, b3.value,
+        ]));
+        let m = params.mass();
+        Ok((
+            VehicleState {
+                position: self.position,
+                velocity: self.velocity,
+                attitude,
+                angular_velocity: rate,
+            },
+            LeaderInputs {
+                thrust: m * thrust.value,
+                thrust_dot: m * thrust.dot,
+                thrust_ddot: m * thrust.ddot,
+                torque,
+            },
+        ))
+    }
+}
+
+/// The thrust acceleration `a_ff = g e3 − ẍ_d` with its norm, and the reference frame
+/// `(b1d, b2d, b3d)` of flat outputs, as jets (see the [module docs](crate::flat)).
+struct Frame<T: RealField + Copy> {
+    a_ff: Jet3<T>,
+    thrust: ScalarJet<T>,
+    b1: Jet3<T>,
+    b2: Jet3<T>,
+    b3: Jet3<T>,
+}
+
+/// The [`Frame`] of `flat`, with the checks of [`TrackingReference::from_flat`] except
+/// finiteness.
+fn frame<T: RealField + Copy>(
+    params: &VehicleParams<T>,
+    flat: &FlatOutputs<T>,
+) -> Result<Frame<T>, ControlError> {
+    let g = params.gravity();
+    let a_ff = Jet3::new(
+        Vector3::new(
+            -flat.acceleration.x,
+            -flat.acceleration.y,
+            g - flat.acceleration.z,
+        ),
+        -flat.jerk,
+        -flat.snap,
+    );
+    let eps = min_norm::<T>();
+    let n3 = a_ff
+        .normalize(eps)
+        .ok_or(ControlError::DegenerateFlatOutputs {
+            what: "thrust acceleration g e3 - acceleration (free fall)",
+            norm: to_f64(a_ff.value.norm()),
+        })?;
+    let b3 = n3.unit;
+    let (s, c) = flat.yaw.sin_cos();
+    let (w, w_dot) = (flat.yaw_rate, flat.yaw_acceleration);
+    let dir = Vector3::new(c, s, T::zero());
+    let perp = Vector3::new(-s, c, T::zero());
+    let yaw_dir = Jet3::new(dir, perp * w, perp * w_dot - dir * (w * w));
+    let b2_raw = b3.cross(&yaw_dir);
+    let b2 = b2_raw
+        .normalize(eps)
+        .ok_or(ControlError::DegenerateFlatOutputs {
+            what: "yaw direction parallel to the thrust axis",
+            norm: to_f64(b2_raw.value.norm()),
+        })?
+        .unit;
+    let b1 = b2.cross(&b3);
+    Ok(Frame {
+        a_ff,
+        thrust: n3.norm,
+        b1,
+        b2,
+        b3,
+    })
 }

@@ -2,10 +2,11 @@
 //! table, records and stage messages in dense per-slot arrays.
 
 use nalgebra::{RealField, Vector3};
-use vtol_dynamics::{InputSchedule, LeaderInputs, VehicleState};
+use vtol_dynamics::{LeaderInputs, VehicleState};
 
 use crate::agent::{Agent, Edges, Shared, StageMessages};
 use crate::faults::FaultEvent;
+use crate::leader::LeaderSource;
 use crate::link::Link;
 use crate::parents::ExactLen;
 use crate::records::Records;
@@ -14,7 +15,8 @@ use crate::records::Records;
 /// and the stepper so the integrator can borrow them separately).
 pub(crate) struct Agents<T: RealField + Copy, L> {
     pub(crate) shared: Shared<T, L>,
-    pub(crate) schedule: Box<dyn InputSchedule<T> + Send>,
+    /// The leader's inputs (and, for a trajectory, its state).
+    pub(crate) schedule: LeaderSource<T>,
     /// A user link (`None`: the ideal link; with a delay it fills the inboxes).
     pub(crate) link: Option<Box<dyn Link<T> + Send>>,
     /// Level-ordered agents; `agents[0]` is the leader.

@@ -12,6 +12,7 @@ use crate::config::{ControlMode, FormationConfig};
 use crate::error::FormationError;
 use crate::faults::{FollowerStatus, NoiseSample, WindField};
 use crate::formation::Formation;
+use crate::leader::LeaderSource;
 use crate::link::{DelayLine, Link, Posted};
 use crate::message::Message;
 use crate::records::Record;
@@ -42,7 +43,10 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             control,
             t0,
             faults,
+            leader_trajectory,
         } = config;
+        let schedule = LeaderSource::new(schedule, leader_trajectory, params);
+        let leader = schedule.state(t0)?.unwrap_or(leader);
         let n = graph.followers();
         let invalid = |field, reason, value: f64| FormationError::InvalidConfig {
             field,
@@ -270,7 +274,8 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                 state_in_place: link.is_none()
                     && delay == 0
                     && faults.sensor_noise.is_none()
-                    && losses.is_empty(),
+                    && losses.is_empty()
+                    && !schedule.is_flat(),
             },
             schedule,
             link,

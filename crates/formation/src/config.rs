@@ -2,7 +2,7 @@
 //! how the law is sampled (Algorithm 1's inputs), and the set-point leader of Remark 5.
 
 use nalgebra::{RealField, Rotation3, Vector3};
-use vtol_control::Gains;
+use vtol_control::{Gains, Trajectory};
 use vtol_dynamics::{ConstantSchedule, InputSchedule, Method, VehicleParams, VehicleState};
 
 use crate::faults::FaultConfig;
@@ -58,6 +58,10 @@ pub struct FormationConfig<T: RealField + Copy> {
     pub t0: T,
     /// Faults and disturbances (default: none).
     pub faults: FaultConfig,
+    /// A trajectory for the leader to fly exactly instead of `leader` and `schedule`
+    /// (default: `None`, the open-loop leader): its flat leader at every evaluation time,
+    /// starting from the trajectory's state at `t0` (see `crate::leader`).
+    pub leader_trajectory: Option<Box<dyn Trajectory<T> + Send>>,
 }
 
 impl<T: RealField + Copy> FormationConfig<T> {
@@ -90,6 +94,7 @@ impl<T: RealField + Copy> FormationConfig<T> {
             control: ControlMode::Continuous,
             t0: T::zero(),
             faults: FaultConfig::default(),
+            leader_trajectory: None,
         }
     }
 }

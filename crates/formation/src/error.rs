@@ -85,6 +85,15 @@ pub enum FormationError {
         /// The integrator's error.
         source: DynamicsError,
     },
+    /// The leader's trajectory has no flat leader (2) at `t`: free fall or a yaw
+    /// direction along the thrust axis (`FlatOutputs::leader`).
+    #[error("leader trajectory at t = {t}: {source}")]
+    LeaderTrajectory {
+        /// The time, s.
+        t: f64,
+        /// Why.
+        source: ControlError,
+    },
 }
 
 impl FormationError {

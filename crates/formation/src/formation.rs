@@ -232,6 +232,11 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                 }
             }
         }
+        // A trajectory leader ends the step on its exact state (`crate::leader`).
+        if let (Some(x), Some(s0)) = (self.agents.schedule.state(self.t)?, self.states.first_mut())
+        {
+            *s0 = x;
+        }
         Ok(())
     }
 

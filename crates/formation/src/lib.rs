@@ -35,6 +35,7 @@ pub mod faults;
 mod follower_step;
 pub mod formation;
 pub mod graph;
+mod leader;
 mod link;
 mod loss;
 pub mod paper;

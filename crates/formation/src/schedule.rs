@@ -5,7 +5,6 @@
 use nalgebra::RealField;
 use vtol_control::TrackingLaw;
 use vtol_dynamics::{Inputs, VehicleState};
-use vtol_so3::to_f64;
 
 use crate::agent::{Agent, Edges};
 use crate::agents::Agents;
@@ -33,10 +32,8 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Agents<T, L> {
         inputs: &mut [Inputs<T>],
         (record, epoch): (bool, u64),
     ) -> Result<(), FormationError> {
-        let li = self.schedule.inputs(t);
-        if !li.is_finite() {
-            return Err(FormationError::LeaderInputs { t: to_f64(t) });
-        }
+        // A trajectory leader's state is its flat state at `t` (`crate::leader`).
+        let (li, flown) = self.schedule.at(t)?;
         let delay = self.shared.delay;
         if let (Some(s0), Some(a0), Some(u0)) =
             (states.first(), self.agents.first_mut(), inputs.first_mut())
@@ -44,7 +41,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Agents<T, L> {
             let in_place = self.shared.state_in_place;
             let sent = &mut a0.sent;
             if !in_place {
-                sent.state = *s0;
+                sent.state = flown.unwrap_or(*s0);
             }
             sent.set_leader_inputs(&li);
             if a0.publishes {
@@ -55,7 +52,8 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Agents<T, L> {
                 } else {
                     a0.sent.is_finite()
                 };
-                a0.terms = ParentTerms::of(&self.shared.params, s0, &a0.sent);
+                let x0 = if in_place { s0 } else { &a0.sent.state };
+                a0.terms = ParentTerms::of(&self.shared.params, x0, &a0.sent);
             }
             *u0 = li.inputs();
             if record {
