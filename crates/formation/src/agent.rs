@@ -5,6 +5,7 @@ use nalgebra::RealField;
 use vtol_control::TrackingReference;
 use vtol_dynamics::{Inputs, QuadMixer, VehicleParams, VehicleState};
 
+use crate::compensation::{Compensation, IntegralState};
 use crate::faults::{FollowerStatus, NoiseSample, SensorNoise};
 use crate::link::{DelayLine, Posted};
 use crate::message::Message;
@@ -25,6 +26,8 @@ pub(crate) struct Shared<T: RealField + Copy, L> {
     /// then the sender's stage state, which children read in place from the integrator's
     /// states (`Message::state` is not written).
     pub(crate) state_in_place: bool,
+    /// How every follower compensates external forces (`crate::compensation`).
+    pub(crate) compensation: Compensation<T>,
 }
 
 /// The graph's edges in compressed rows by agent slot: agent `a`'s edges are
@@ -93,6 +96,8 @@ pub(crate) struct Cold<T: RealField + Copy> {
     pub(crate) act_gamma: Vec<T>,
     /// The messages children receive with a delay.
     pub(crate) delay: DelayLine<T>,
+    /// The integral action's state (`crate::compensation`).
+    pub(crate) integral: IntegralState<T>,
 }
 
 /// The most stages of an integration method (RK4's four).

@@ -8,6 +8,7 @@ use vtol_so3::{all_finite, to_f64};
 
 use crate::agent::{Agent, Cold, Edges, MAX_STAGES, Shared};
 use crate::agents::Agents;
+use crate::compensation::IntegralState;
 use crate::config::{ControlMode, FormationConfig};
 use crate::error::FormationError;
 use crate::faults::{FollowerStatus, NoiseSample, WindField};
@@ -44,6 +45,8 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             t0,
             faults,
             leader_trajectory,
+            drag,
+            compensation,
         } = config;
         let schedule = LeaderSource::new(schedule, leader_trajectory, params);
         let leader = schedule.state(t0)?.unwrap_or(leader);
@@ -232,6 +235,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     act_lambda: Vec::with_capacity(reserve),
                     act_gamma: Vec::with_capacity(reserve),
                     delay: DelayLine::new(delay, blank),
+                    integral: IntegralState::default(),
                 }),
             });
         }
@@ -276,6 +280,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     && faults.sensor_noise.is_none()
                     && losses.is_empty()
                     && !schedule.is_flat(),
+                compensation,
             },
             schedule,
             link,
@@ -319,6 +324,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             faults,
             wind,
             depth_first: None,
+            drag,
         })
     }
 }

@@ -3,7 +3,11 @@
 
 use nalgebra::{RealField, Rotation3, Vector3};
 use vtol_control::{Gains, Trajectory};
-use vtol_dynamics::{ConstantSchedule, InputSchedule, Method, VehicleParams, VehicleState};
+use vtol_dynamics::{
+    ConstantSchedule, InputSchedule, LinearDrag, Method, VehicleParams, VehicleState,
+};
+
+use crate::compensation::Compensation;
 
 use crate::faults::FaultConfig;
 use crate::graph::Graph;
@@ -62,6 +66,12 @@ pub struct FormationConfig<T: RealField + Copy> {
     /// (default: `None`, the open-loop leader): its flat leader at every evaluation time,
     /// starting from the trajectory's state at `t0` (see `crate::leader`).
     pub leader_trajectory: Option<Box<dyn Trajectory<T> + Send>>,
+    /// Linear rotor drag on every follower's plant (default: none; the leader (2) is
+    /// drag-free). Added to the wind force of `faults`.
+    pub drag: Option<LinearDrag<T>>,
+    /// How every follower compensates external forces (default: not at all; see
+    /// `crate::compensation`).
+    pub compensation: Compensation<T>,
 }
 
 impl<T: RealField + Copy> FormationConfig<T> {
@@ -95,6 +105,8 @@ impl<T: RealField + Copy> FormationConfig<T> {
             t0: T::zero(),
             faults: FaultConfig::default(),
             leader_trajectory: None,
+            drag: None,
+            compensation: Compensation::default(),
         }
     }
 }

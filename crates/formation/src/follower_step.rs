@@ -69,6 +69,8 @@ impl<T: RealField + Copy> Agent<T> {
             None => truth,
         };
         let reference = self.reference(rec, fleet, parents, ev)?;
+        let reference =
+            self.compensate(&sh.compensation, &sh.params, measured, reference, ev.record);
         let law = sh
             .law
             .evaluate_law(measured, &reference)
@@ -239,6 +241,13 @@ impl<T: RealField + Copy> Agent<T> {
             (true, Some(held)) => held,
             _ => rec.vl.reference(&self.sent.offset),
         };
+        let reference = crate::compensation::compensated(
+            &sh.compensation,
+            &sh.params,
+            &self.cold.integral.z,
+            &rec.measured,
+            reference,
+        );
         sh.law
             .evaluate(&rec.measured, &reference)
             .map_err(|e| FormationError::control(self.node, e))

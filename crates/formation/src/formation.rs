@@ -19,11 +19,14 @@
 
 use nalgebra::{RealField, Vector3};
 use vtol_control::{ControlOutput, Controller, Gains, LawOutput, TrackingLaw};
-use vtol_dynamics::{Inputs, LeaderInputs, Method, MultiStepper, VehicleParams, VehicleState};
+use vtol_dynamics::{
+    Inputs, LeaderInputs, LinearDrag, Method, MultiStepper, VehicleParams, VehicleState,
+};
 use vtol_so3::to_f64;
 
 use crate::agent::Agent;
 use crate::agents::Agents;
+use crate::compensation::plant_force;
 pub use crate::config::{ControlMode, FormationConfig, hover_leader};
 pub use crate::error::FormationError;
 use crate::error::unwrap_step;
@@ -55,6 +58,8 @@ pub struct Formation<T: RealField + Copy, L = Controller<T>> {
     /// Step continuous mode depth-first where it applies ([`Formation::set_depth_first`]);
     /// `None`: automatically, when the levels are evaluated in parallel.
     pub(crate) depth_first: Option<bool>,
+    /// Linear rotor drag on the followers' plants (`crate::compensation`).
+    pub(crate) drag: Option<LinearDrag<T>>,
 }
 
 /// The paper's law (11)–(17) from the configuration's gains, checked against Theorem 1
@@ -163,16 +168,16 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     agents.evaluate(ts, st, out, (record, epoch))
                 };
                 let (method, params, states) = (self.method, &self.params, &mut self.states);
-                match &self.wind {
-                    None => self.stepper.step(method, params, states, self.t, dt, law),
-                    Some(w) => self.stepper.step_with_force(
+                match (&self.wind, &self.drag) {
+                    (None, None) => self.stepper.step(method, params, states, self.t, dt, law),
+                    (w, d) => self.stepper.step_with_force(
                         method,
                         params,
                         states,
                         self.t,
                         dt,
                         law,
-                        |ts, i, _: &VehicleState<T>| w.force(ts, i),
+                        |ts, i, x: &VehicleState<T>| plant_force(w.as_ref(), d.as_ref(), ts, i, x),
                     ),
                 }
                 .map_err(unwrap_step)?;
@@ -215,16 +220,18 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     };
                     let (method, params, states) = (self.method, &self.params, &mut self.states);
                     let h = stop - self.t;
-                    match &self.wind {
-                        None => self.stepper.step(method, params, states, self.t, h, law),
-                        Some(w) => self.stepper.step_with_force(
+                    match (&self.wind, &self.drag) {
+                        (None, None) => self.stepper.step(method, params, states, self.t, h, law),
+                        (w, d) => self.stepper.step_with_force(
                             method,
                             params,
                             states,
                             self.t,
                             h,
                             law,
-                            |ts, i, _: &VehicleState<T>| w.force(ts, i),
+                            |ts, i, x: &VehicleState<T>| {
+                                plant_force(w.as_ref(), d.as_ref(), ts, i, x)
+                            },
                         ),
                     }
                     .map_err(unwrap_step)?;
@@ -386,6 +393,8 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             && matches!(self.control, ControlMode::Continuous)
             && self.agents.shared.state_in_place
             && self.wind.is_none()
+            && self.drag.is_none()
+            && self.agents.shared.compensation.integral.is_none()
     }
 
     /// Evaluates the followers of each hierarchy level in parallel (rayon's global

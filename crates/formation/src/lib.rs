@@ -28,6 +28,7 @@ mod agent;
 mod agents;
 mod build;
 pub mod certify;
+mod compensation;
 mod config;
 mod depth_first;
 mod error;
@@ -47,6 +48,7 @@ pub mod swarm;
 pub mod weights;
 
 pub use certify::{Certificate, CertifyConfig, CertifyError, FollowerCertificate, certify};
+pub use compensation::Compensation;
 pub use vtol_follower::{Follower, FollowerError, FollowerOutput, message, virtual_leader};
 
 pub use faults::{

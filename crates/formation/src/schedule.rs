@@ -63,6 +63,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Agents<T, L> {
         if record {
             self.leader_inputs = li;
             self.apply_losses(t, states)?;
+            self.advance_integrals(t);
         }
         let ev = Eval {
             record,
