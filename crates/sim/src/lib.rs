@@ -19,6 +19,7 @@ pub mod animate;
 pub mod atomic;
 pub mod error;
 pub mod log;
+pub mod metrics;
 pub mod output;
 pub mod pipeline;
 pub mod plot;

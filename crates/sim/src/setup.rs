@@ -80,6 +80,9 @@ fn build_error(e: FormationError) -> ScenarioError {
         FormationError::LeaderInputs { .. } => {
             ScenarioError::invalid("leader.inputs", &e.to_string())
         }
+        FormationError::LeaderTrajectory { .. } => {
+            ScenarioError::invalid("leader.trajectory", &e.to_string())
+        }
         FormationError::InvalidTimeStep { .. } => {
             ScenarioError::invalid("simulation.integrator.step_s", &e.to_string())
         }
@@ -148,6 +151,7 @@ pub fn config_with(
         .as_ref()
         .map(FaultsSpec::config)
         .unwrap_or_default();
+    scenario::trajectory::apply(s, &mut config)?;
     Ok(config)
 }
 

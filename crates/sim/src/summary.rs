@@ -52,6 +52,24 @@ pub struct FollowerSummary {
     /// Control periods in which a rotor saturated (rotor-limit fault).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub rotor_saturated_periods: u64,
+    /// RMS position error over the logged instants, m ([`crate::metrics`]).
+    #[serde(default)]
+    pub rms_position_error_m: f64,
+    /// RMS position error over the second half of the run, m.
+    #[serde(default)]
+    pub rms_position_error_second_half_m: f64,
+    /// Largest logged position error, m.
+    #[serde(default)]
+    pub max_position_error_m: f64,
+    /// Largest logged position error over the second half, m.
+    #[serde(default)]
+    pub max_position_error_second_half_m: f64,
+    /// RMS attitude error, degrees.
+    #[serde(default)]
+    pub rms_attitude_error_deg: f64,
+    /// RMS attitude error over the second half, degrees.
+    #[serde(default)]
+    pub rms_attitude_error_second_half_deg: f64,
 }
 
 fn is_zero(x: &u64) -> bool {
@@ -254,6 +272,7 @@ pub fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtrema]) -
             }
             let last = last.unwrap_or_default();
             let x = extrema.get(i - 1).copied().unwrap_or_default();
+            let m = crate::metrics::error_metrics(log, i, ctx.duration_s);
             FollowerSummary {
                 id: i,
                 parents: ctx.parents.get(i - 1).cloned().unwrap_or_default(),
@@ -272,6 +291,12 @@ pub fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtrema]) -
                 last_thrust_bound_violation_s: x.last_violation,
                 orphaned_at_s: None,
                 rotor_saturated_periods: 0,
+                rms_position_error_m: m.rms_position_error_m,
+                rms_position_error_second_half_m: m.rms_position_error_second_half_m,
+                max_position_error_m: m.max_position_error_m,
+                max_position_error_second_half_m: m.max_position_error_second_half_m,
+                rms_attitude_error_deg: m.rms_attitude_error_deg,
+                rms_attitude_error_second_half_deg: m.rms_attitude_error_second_half_deg,
             }
         })
         .collect();

@@ -90,6 +90,10 @@ impl Scenario {
     /// Assumption 1: the leader's thrust stays above `f_min` (`f_d > f_min`). The gains and
     /// Theorem 1's `f_min − m(k1 + k2) > 0` are the controller's to check.
     fn validate_thrust_bound(&self) -> Result<(), ScenarioError> {
+        if self.leader.trajectory.is_some() {
+            // Along the trajectory, when it is built (`setup`).
+            return super::trajectory::check_leader(self);
+        }
         let g = &self.gains;
         let f0 = self.leader.inputs.thrust(&self.vehicle);
         if f0 <= g.f_min_n {

@@ -25,6 +25,7 @@
 pub mod check;
 pub mod faults;
 pub mod sweep;
+pub mod trajectory;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -34,6 +35,7 @@ use vtol_formation::KinematicsMode;
 use crate::error::ScenarioError;
 use faults::FaultsSpec;
 use sweep::SweepSpec;
+use trajectory::{CompensationSpec, TrajectorySpec};
 
 /// A complete simulation scenario (one TOML file).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -67,6 +69,10 @@ pub struct Scenario {
     /// loss), each off by default. Absent: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub faults: Option<FaultsSpec>,
+    /// How the followers compensate external forces (drag feed-forward, integral
+    /// action; [`trajectory`]). Absent: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compensation: Option<CompensationSpec>,
 }
 
 /// Mass, inertia and gravity (SI units).
@@ -79,6 +85,10 @@ pub struct Vehicle {
     pub inertia_kg_m2: Inertia,
     /// `g`, m/s² (along +e3, the inertial z axis points down).
     pub gravity_m_s2: f64,
+    /// Linear rotor drag `F = −R D Rᵀ v` on the followers, `D = diag(…)` in N·s/m
+    /// (absent: none; the leader (2) is drag-free).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drag_n_s_m: Option<[f64; 3]>,
 }
 
 /// The inertia matrix, either by its diagonal or in full (row-major, must be symmetric).
@@ -112,7 +122,8 @@ pub struct GainsSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Leader {
-    /// `p0(0)`, m.
+    /// `p0(0)`, m (default the origin).
+    #[serde(default)]
     pub position_m: [f64; 3],
     /// `v0(0)`, m/s.
     #[serde(default)]
@@ -126,15 +137,21 @@ pub struct Leader {
     /// `ω0(0)`, rad/s, body frame.
     #[serde(default)]
     pub angular_velocity_rad_s: [f64; 3],
-    /// The leader's thrust and torque over time.
+    /// The leader's thrust and torque over time (default `hover`).
+    #[serde(default)]
     pub inputs: LeaderInputsSpec,
+    /// A trajectory the leader flies exactly, instead of its initial state and `inputs`
+    /// ([`trajectory`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<TrajectorySpec>,
 }
 
 /// The leader's input schedule `(f0(t), τ0(t))`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum LeaderInputsSpec {
     /// Hover: `f0 = m g`, `τ0 = 0` (Section V-A).
+    #[default]
     Hover,
     /// Constant thrust and torque.
     Constant {
@@ -427,7 +444,15 @@ impl Leader {
         Ok(VehicleState {
             position: v3(self.position_m),
             velocity: v3(self.velocity_m_s),
-            attitude: attitude_from(self.euler_rad, self.euler_deg, "leader")?,
+            // A trajectory leader's state is the trajectory's (no attitude is given).
+            attitude: if self.trajectory.is_some()
+                && self.euler_rad.is_none()
+                && self.euler_deg.is_none()
+            {
+                Rotation3::identity()
+            } else {
+                attitude_from(self.euler_rad, self.euler_deg, "leader")?
+            },
             angular_velocity: v3(self.angular_velocity_rad_s),
         })
     }
@@ -528,7 +553,11 @@ impl Scenario {
             path: path.display().to_string(),
             reason: e.to_string(),
         })?;
-        Self::from_toml_str(&text)
+        let mut s = Self::from_toml_str(&text)?;
+        if let Some(base) = path.parent() {
+            trajectory::resolve_paths(&mut s, base);
+        }
+        Ok(s)
     }
 
     /// The scenario as TOML text; [`Scenario::from_toml_str`] of it gives `self` back.
