@@ -419,7 +419,7 @@ fn check_thrust(
         let (_, u) = traj.sample(t).leader(params).map_err(|e| {
             ScenarioError::invalid("leader.trajectory", &format!("at t = {t} s: {e}"))
         })?;
-        if !(u.thrust > f_min) {
+        if u.thrust <= f_min {
             return Err(ScenarioError::invalid(
                 "leader.trajectory",
                 &format!(
