@@ -1,7 +1,8 @@
 //! One full control evaluation (thrust, `R_c`, closed-form `ω_c`, `ω̇_c`, torque, Lyapunov
 //! values), the same law without diagnostics (`evaluate_law`, the per-step path) and one
 //! dynamics right-hand side (1), in the same run; and one evaluation of the Lee 2010
-//! baseline (`LeeController::evaluate`) beside them.
+//! baseline (`LeeController::evaluate`) beside them; the references from flat outputs
+//! (`from_flat`) and the closed-form flat leader (`FlatOutputs::leader`).
 
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use nalgebra::Vector3;
@@ -68,6 +69,14 @@ fn bench(c: &mut Criterion) {
     });
     group.bench_function("circle_sample_from_flat", |b| {
         b.iter(|| TrackingReference::from_flat(&params, &circle.sample(black_box(1.3))))
+    });
+    // The closed-form flat leader (state and inputs) a trajectory leader evaluates at
+    // every integrator stage of a formation.
+    group.bench_function("flat_leader", |b| {
+        b.iter(|| black_box(&flat).leader(black_box(&params)))
+    });
+    group.bench_function("circle_sample_flat_leader", |b| {
+        b.iter(|| circle.sample(black_box(1.3)).leader(&params))
     });
     let u = Inputs {
         thrust: 40.0,

@@ -221,3 +221,12 @@ fn a_csv_trajectory_is_flown_and_bad_files_are_refused() {
         assert!(message.contains(needle), "{name}: {message}");
     }
 }
+
+#[test]
+fn the_trajectory_scenarios_round_trip() {
+    for text in [CIRCLE, CIRCLE_DRAG, WAYPOINTS] {
+        let s = parse(text);
+        let back = parse(&s.to_toml_string().unwrap_or_else(|e| panic!("{e}")));
+        assert_eq!(back, s);
+    }
+}
