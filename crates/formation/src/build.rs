@@ -8,10 +8,12 @@ use vtol_so3::{all_finite, to_f64};
 
 use crate::agent::{Agent, Cold, Edges, MAX_STAGES, Shared};
 use crate::agents::Agents;
+use crate::compensation::IntegralState;
 use crate::config::{ControlMode, FormationConfig};
 use crate::error::FormationError;
 use crate::faults::{FollowerStatus, NoiseSample, WindField};
 use crate::formation::Formation;
+use crate::leader::LeaderSource;
 use crate::link::{DelayLine, Link, Posted};
 use crate::message::Message;
 use crate::records::Record;
@@ -42,7 +44,12 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             control,
             t0,
             faults,
+            leader_trajectory,
+            drag,
+            compensation,
         } = config;
+        let schedule = LeaderSource::new(schedule, leader_trajectory, params);
+        let leader = schedule.state(t0)?.unwrap_or(leader);
         let n = graph.followers();
         let invalid = |field, reason, value: f64| FormationError::InvalidConfig {
             field,
@@ -228,6 +235,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     act_lambda: Vec::with_capacity(reserve),
                     act_gamma: Vec::with_capacity(reserve),
                     delay: DelayLine::new(delay, blank),
+                    integral: IntegralState::default(),
                 }),
             });
         }
@@ -270,7 +278,9 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                 state_in_place: link.is_none()
                     && delay == 0
                     && faults.sensor_noise.is_none()
-                    && losses.is_empty(),
+                    && losses.is_empty()
+                    && !schedule.is_flat(),
+                compensation,
             },
             schedule,
             link,
@@ -314,6 +324,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             faults,
             wind,
             depth_first: None,
+            drag,
         })
     }
 }

@@ -49,6 +49,7 @@ mod agent;
 mod agents;
 mod build;
 pub mod certify;
+mod compensation;
 mod config;
 mod depth_first;
 mod error;
@@ -56,6 +57,7 @@ pub mod faults;
 mod follower_step;
 pub mod formation;
 pub mod graph;
+mod leader;
 mod link;
 mod loss;
 pub mod paper;
@@ -67,6 +69,7 @@ pub mod swarm;
 pub mod weights;
 
 pub use certify::{Certificate, CertifyConfig, CertifyError, FollowerCertificate, certify};
+pub use compensation::Compensation;
 pub use vtol_follower::{Follower, FollowerError, FollowerOutput, message, virtual_leader};
 
 pub use faults::{
