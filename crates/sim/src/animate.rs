@@ -8,7 +8,7 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use crate::atomic::{commit, temp_sibling};
+use crate::atomic::{commit, discard, temp_sibling};
 use crate::error::OutputError;
 use crate::log::Log;
 
@@ -120,7 +120,7 @@ pub fn write_gif(
     let frames = options.frames();
     let result = draw(&tmp, log, options, frames, progress).map_err(plot_err);
     if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
+        discard(&tmp);
         return Err(e);
     }
     commit(&tmp, path)?;
@@ -152,7 +152,7 @@ pub fn write_frame_png(
         root.present().map_err(|e| e.to_string())
     })();
     if let Err(e) = drawn {
-        let _ = std::fs::remove_file(&tmp);
+        discard(&tmp);
         return Err(plot_err(e));
     }
     commit(&tmp, path)

@@ -22,15 +22,77 @@ pub(crate) fn temp_sibling(path: &Path) -> PathBuf {
     let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("out");
     let ext = path.extension().and_then(|s| s.to_str()).unwrap_or("tmp");
     let name = format!(".{stem}.tmp-{}-{k}.{ext}", std::process::id());
-    path.with_file_name(name)
+    let tmp = path.with_file_name(name);
+    crate::signals::track(&tmp);
+    tmp
+}
+
+/// Removes a temporary that will not be committed.
+pub(crate) fn discard(tmp: &Path) {
+    if tmp.is_dir() {
+        let _ = std::fs::remove_dir_all(tmp);
+    } else {
+        let _ = std::fs::remove_file(tmp);
+    }
+    crate::signals::untrack(tmp);
+}
+
+/// The process id in the name of a temporary sibling of `path` (as made by
+/// [`temp_sibling`]), or `None` when `name` is not one.
+fn sibling_pid(path: &Path, name: &str) -> Option<u32> {
+    let stem = path.file_stem().and_then(|s| s.to_str()).unwrap_or("out");
+    let ext = path.extension().and_then(|s| s.to_str()).unwrap_or("tmp");
+    let rest = name
+        .strip_prefix(&format!(".{stem}.tmp-"))?
+        .strip_suffix(&format!(".{ext}"))?;
+    let (pid, k) = rest.split_once('-')?;
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    (digits(pid) && digits(k)).then(|| pid.parse().ok())?
+}
+
+/// Removes the temporary siblings of `path` left by processes that have ended (a run
+/// killed by SIGKILL cannot clean up after itself). Siblings of a live process, or all of
+/// them where liveness cannot be told (no `/proc`), are kept. Returns how many were removed.
+pub fn remove_stale_siblings(path: &Path) -> usize {
+    let proc = Path::new("/proc");
+    if !proc.join("self").exists() {
+        return 0;
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(pid) = name.to_str().and_then(|n| sibling_pid(path, n)) else {
+            continue;
+        };
+        if pid == std::process::id() || proc.join(pid.to_string()).exists() {
+            continue;
+        }
+        let p = entry.path();
+        let gone = if p.is_dir() {
+            std::fs::remove_dir_all(&p)
+        } else {
+            std::fs::remove_file(&p)
+        };
+        removed += usize::from(gone.is_ok());
+    }
+    removed
 }
 
 /// Moves a finished temporary file over `path` (removing the temporary on failure).
 pub(crate) fn commit(tmp: &Path, path: &Path) -> Result<(), OutputError> {
-    std::fs::rename(tmp, path).map_err(|e| {
+    let moved = std::fs::rename(tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(tmp);
         io_err(path)(e)
-    })
+    });
+    crate::signals::untrack(tmp);
+    moved
 }
 
 /// Writes `bytes` to `path` atomically (temporary file in the same folder, fsync, rename).
@@ -43,7 +105,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
         file.sync_all()
     })();
     if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
+        discard(&tmp);
         return Err(io_err(path)(e));
     }
     commit(&tmp, path)
@@ -54,7 +116,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 /// one is complete (renamed aside, the new one renamed in, the old one removed), and only
 /// when it is empty or a run folder (holds `marker`): any other folder is refused, so a
 /// mistaken `--out` never deletes unrelated files. On failure the temporary is removed
-/// and `dir` is left as it was. Returns `fill`'s result with paths under `dir`.
+/// and `dir` is left as it was. Temporary siblings of `dir` left by ended processes (a
+/// run killed by SIGKILL) are removed first ([`remove_stale_siblings`]); on SIGINT or
+/// SIGTERM the temporaries are removed by [`crate::signals`]. Returns `fill`'s result with paths under `dir`.
 pub fn replace_dir_atomic<F>(dir: &Path, marker: &str, fill: F) -> Result<Vec<PathBuf>, OutputError>
 where
     F: FnOnce(&Path) -> Result<Vec<PathBuf>, OutputError>,
@@ -82,32 +146,41 @@ where
     if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(io_err(parent))?;
     }
+    remove_stale_siblings(dir);
     let tmp = temp_sibling(dir);
-    std::fs::create_dir(&tmp).map_err(io_err(&tmp))?;
+    if let Err(e) = std::fs::create_dir(&tmp) {
+        crate::signals::untrack(&tmp);
+        return Err(io_err(&tmp)(e));
+    }
     let files = match fill(&tmp) {
         Ok(files) => files,
         Err(e) => {
-            let _ = std::fs::remove_dir_all(&tmp);
+            discard(&tmp);
             return Err(e);
         }
     };
+    // The renames happen together: a signal waits for them (see `crate::signals`).
+    let _commit = crate::signals::commit_guard();
     let old = dir.exists().then(|| temp_sibling(dir));
     if let Some(old) = &old
         && let Err(e) = std::fs::rename(dir, old)
     {
-        let _ = std::fs::remove_dir_all(&tmp);
+        crate::signals::untrack(old);
+        discard(&tmp);
         return Err(io_err(dir)(e));
     }
     if let Err(e) = std::fs::rename(&tmp, dir) {
         // Put the old run back.
         if let Some(old) = &old {
             let _ = std::fs::rename(old, dir);
+            crate::signals::untrack(old);
         }
-        let _ = std::fs::remove_dir_all(&tmp);
+        discard(&tmp);
         return Err(io_err(dir)(e));
     }
+    crate::signals::untrack(&tmp);
     if let Some(old) = &old {
-        let _ = std::fs::remove_dir_all(old);
+        discard(old);
     }
     Ok(files
         .into_iter()

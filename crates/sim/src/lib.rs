@@ -25,6 +25,7 @@ pub mod plot;
 pub mod runner;
 pub mod scenario;
 pub mod setup;
+pub mod signals;
 pub mod summary;
 pub mod sweep;
 

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::atomic::{commit, temp_sibling, write_atomic};
+use crate::atomic::{commit, discard, temp_sibling, write_atomic};
 use crate::error::OutputError;
 use crate::log::{Log, LogRow};
 use crate::scenario::{FigureKind, ImageFormat};
@@ -556,7 +556,7 @@ pub fn draw_figure_sized(
             match result {
                 Ok(()) => commit(&tmp, path),
                 Err(reason) => {
-                    let _ = std::fs::remove_file(&tmp);
+                    discard(&tmp);
                     Err(fail(reason))
                 }
             }

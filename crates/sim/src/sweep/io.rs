@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::atomic::temp_sibling;
+use crate::atomic::{commit, discard, temp_sibling};
 use crate::error::OutputError;
 use crate::output::SCENARIO_FILE;
 use crate::scenario::Scenario;
@@ -32,8 +32,9 @@ fn io_err(path: &Path, source: std::io::Error) -> OutputError {
 }
 
 /// Files staged as temporaries, renamed into place by [`Staged::commit`] or removed when
-/// dropped uncommitted.
-struct Staged(Vec<(PathBuf, PathBuf)>);
+/// dropped uncommitted; and the folder made for them, if any (removed on a signal until
+/// the commit).
+struct Staged(Vec<(PathBuf, PathBuf)>, Option<PathBuf>);
 
 impl Staged {
     fn bytes(&mut self, path: PathBuf, bytes: &[u8]) -> Result<(), OutputError> {
@@ -48,12 +49,18 @@ impl Staged {
 
     fn commit(mut self) -> Result<Vec<PathBuf>, OutputError> {
         let mut done = Vec::new();
-        for (tmp, path) in std::mem::take(&mut self.0) {
-            std::fs::rename(&tmp, &path).map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                io_err(&path, e)
-            })?;
-            done.push(path);
+        // The renames happen together: a signal waits for them (see `crate::signals`).
+        let _commit = crate::signals::commit_guard();
+        let staged = std::mem::take(&mut self.0);
+        for (i, (tmp, path)) in staged.iter().enumerate() {
+            if let Err(e) = commit(tmp, path) {
+                staged[i + 1..].iter().for_each(|(t, _)| discard(t));
+                return Err(e);
+            }
+            done.push(path.clone());
+        }
+        if let Some(made) = self.1.take() {
+            crate::signals::untrack(&made);
         }
         Ok(done)
     }
@@ -62,7 +69,7 @@ impl Staged {
 impl Drop for Staged {
     fn drop(&mut self) {
         for (tmp, _) in &self.0 {
-            let _ = std::fs::remove_file(tmp);
+            discard(tmp);
         }
     }
 }
@@ -77,8 +84,36 @@ pub(crate) fn write_sweep(
     outcomes: &[SampleOutcome],
     summary: &SweepSummary,
 ) -> Result<Vec<PathBuf>, OutputError> {
+    // A folder made here is removed again on failure or if a signal interrupts the writing.
+    let made = (!dir.exists()).then(|| dir.to_path_buf());
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
-    let mut staged = Staged(Vec::new());
+    if let Some(made) = &made {
+        crate::signals::track(made);
+    }
+    let written = stage_all(
+        dir,
+        scenario,
+        scenario_text,
+        outcomes,
+        summary,
+        made.clone(),
+    );
+    if let (Some(made), Err(_)) = (&made, &written) {
+        let _ = std::fs::remove_dir(made);
+        crate::signals::untrack(made);
+    }
+    written
+}
+
+fn stage_all(
+    dir: &Path,
+    scenario: &Scenario,
+    scenario_text: &str,
+    outcomes: &[SampleOutcome],
+    summary: &SweepSummary,
+    made: Option<PathBuf>,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let mut staged = Staged(Vec::new(), made);
     staged.bytes(dir.join(SCENARIO_FILE), scenario_text.as_bytes())?;
     staged.bytes(dir.join(SAMPLES_FILE), table::to_csv(outcomes).as_bytes())?;
     let mut json = serde_json::to_string_pretty(summary)?;

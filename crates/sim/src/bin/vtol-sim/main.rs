@@ -245,6 +245,10 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(code) => return code,
     };
+    // SIGINT/SIGTERM: remove the temporaries, exit 130/143 (outputs whole or absent).
+    if let Err(e) = vtol_sim::signals::exit_cleanly_on_signals() {
+        eprintln!("warning: no clean exit on signals: {e}");
+    }
     let result = match &cli.command {
         Command::Run { scenario, out } => run(scenario, out.as_deref(), cli.quiet),
         Command::Validate { scenario } => validate(scenario, cli.quiet),
@@ -316,6 +320,8 @@ fn main() -> ExitCode {
             out,
         } => sample(scenario, *seed, *index, out.as_deref(), cli.quiet),
     };
+    // A signal's handler is removing the outputs: its exit status ends the process.
+    vtol_sim::signals::hold_if_interrupted();
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
