@@ -74,4 +74,14 @@ fn non_finite_detector() {
         "{:?} info inform 1e308",
         [1.0, -0.0]
     )));
+    // Names are strings, not figures (the fuzzer once flagged a scenario named "inf"),
+    // escaped quotes included; a number after the string still counts.
+    assert!(!pipeline::has_non_finite(&format!(
+        "{:?}",
+        ("inf", "a \" inf \\", "-inf", "NaN")
+    )));
+    assert!(pipeline::has_non_finite(&format!(
+        "{:?}",
+        ("inf", f64::NAN)
+    )));
 }

@@ -200,6 +200,16 @@ pub fn mutate(rng: &mut Rng, seed_text: &str) -> String {
         Value::Table(t) => toml::to_string(t).unwrap_or_default(),
         _ => String::new(),
     };
+    // Grown arrays copied into each other can reach gigabytes: cut the text just past the
+    // parser's size bound (vtol-sim refuses it before parsing, which is what is tested).
+    let cap = vtol_sim::scenario::check::MAX_SCENARIO_BYTES as usize + 1;
+    if text.len() > cap {
+        let mut end = cap;
+        while !text.is_char_boundary(end) {
+            end += 1;
+        }
+        text.truncate(end);
+    }
     // Now and then a byte-level mutation (parser robustness).
     if rng.chance(5) && !text.is_empty() {
         let mut bytes = text.into_bytes();

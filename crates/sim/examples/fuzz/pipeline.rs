@@ -50,8 +50,28 @@ pub fn exercise(text: &str) -> Outcome {
 }
 
 /// True when a `Debug` dump shows a NaN or an infinite float (`NaN`, `inf`, `-inf` as a
-/// whole token).
+/// whole token outside the quoted strings: a scenario named "inf" is not a figure).
 pub fn has_non_finite(dump: &str) -> bool {
-    dump.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
+    let mut unquoted = String::with_capacity(dump.len());
+    let (mut quoted, mut escaped) = (false, false);
+    for c in dump.chars() {
+        if quoted {
+            match (escaped, c) {
+                (true, _) => escaped = false,
+                (false, '\\') => escaped = true,
+                (false, '"') => quoted = false,
+                _ => {}
+            }
+            continue;
+        }
+        if c == '"' {
+            quoted = true;
+            unquoted.push(' ');
+        } else {
+            unquoted.push(c);
+        }
+    }
+    unquoted
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))
         .any(|tok| tok == "NaN" || tok == "inf")
 }

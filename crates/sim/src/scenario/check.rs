@@ -308,6 +308,9 @@ pub fn check_first_rotation(
 
 /// Most followers (graph nodes) of a scenario.
 pub const MAX_FOLLOWERS: usize = 10_000;
+/// The most bytes of scenario text parsed or read from a file (16 MiB): the largest valid
+/// scenario ([`MAX_FOLLOWERS`] followers, [`MAX_EDGES`] edges) takes a few MiB.
+pub const MAX_SCENARIO_BYTES: u64 = 16 << 20;
 /// Most entries of `graph.edges`.
 pub const MAX_EDGES: usize = 100_000;
 /// Most integrator steps of a run (`duration_s / step_s`).

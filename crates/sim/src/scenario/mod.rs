@@ -513,6 +513,16 @@ pub(crate) fn whole_multiple(a: f64, b: f64) -> Option<usize> {
 impl Scenario {
     /// Parses and validates a scenario from TOML text.
     pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
+        let limit = check::MAX_SCENARIO_BYTES;
+        if text.len() as u64 > limit {
+            return Err(ScenarioError::invalid(
+                "",
+                &format!(
+                    "the text is {} bytes, more than MAX_SCENARIO_BYTES = {limit}",
+                    text.len()
+                ),
+            ));
+        }
         let de = toml::Deserializer::parse(text).map_err(|e| ScenarioError::from_toml(text, &e))?;
         let scenario: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
             let path = e.path().to_string();
@@ -524,10 +534,23 @@ impl Scenario {
 
     /// Reads, parses and validates a scenario file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+        use std::io::Read;
+        let limit = check::MAX_SCENARIO_BYTES;
+        let io = |reason: String| ScenarioError::Io {
             path: path.display().to_string(),
-            reason: e.to_string(),
-        })?;
+            reason,
+        };
+        // At most `limit` + 1 bytes are read (an endless file such as /dev/zero included).
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .and_then(|f| f.take(limit + 1).read_to_end(&mut bytes))
+            .map_err(|e| io(e.to_string()))?;
+        if bytes.len() as u64 > limit {
+            return Err(io(format!(
+                "holds more than MAX_SCENARIO_BYTES = {limit} bytes"
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| io(e.to_string()))?;
         Self::from_toml_str(&text)
     }
 

@@ -351,8 +351,9 @@ fn validate(path: &Path, quiet: bool) -> Result<(), Failure> {
 }
 
 fn run(path: &Path, out: Option<&Path>, quiet: bool) -> Result<(), Failure> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| bad_input(format!("cannot read {}: {e}", path.display())))?;
+    let text =
+        vtol_sim::bounded::read_to_string_at_most(path, vtol_sim::bounded::MAX_SCENARIO_BYTES)
+            .map_err(|e| bad_input(format!("cannot read {}: {e}", path.display())))?;
     let started = Instant::now();
     let mut bar: Option<ProgressBar> = None;
     let mut progress = |p: Progress| {
