@@ -219,6 +219,15 @@ pub enum OutputError {
         /// The backend's error.
         reason: String,
     },
+    /// A run folder's log does not belong to its scenario (another vehicle count, horizon
+    /// or log rate): see [`crate::log_match`].
+    #[error("{path} is not the log of this folder's scenario.toml: {reason}")]
+    LogMismatch {
+        /// The log file.
+        path: String,
+        /// What differs, with both values.
+        reason: String,
+    },
 }
 
 #[cfg(test)]

@@ -20,6 +20,7 @@ pub mod atomic;
 pub mod bounded;
 pub mod error;
 pub mod log;
+pub mod log_match;
 pub mod output;
 pub mod pipeline;
 pub mod plot;

@@ -401,10 +401,7 @@ fn animate(
     still: Option<usize>,
     quiet: bool,
 ) -> Result<(), Failure> {
-    let log_path = dir.join(LOG_FILE);
-    let text = std::fs::read_to_string(&log_path)
-        .map_err(|e| bad_input(format!("cannot read {}: {e}", log_path.display())))?;
-    let log = Log::from_csv(&text, &log_path.display().to_string()).map_err(bad_input)?;
+    let log = read_run_log(dir)?;
     let path = out.map_or_else(|| dir.join(GIF_FILE), Path::to_path_buf);
     if let Some(n) = still {
         let png = path.with_extension("png");
@@ -437,6 +434,21 @@ fn animate(
     Ok(())
 }
 
+/// A run folder's log: checked against its scenario.toml when there is one
+/// ([`vtol_sim::log_match`]), otherwise read within the largest log a scenario may write.
+fn read_run_log(dir: &Path) -> Result<Log, Failure> {
+    let log_path = dir.join(LOG_FILE);
+    let scenario_path = dir.join(SCENARIO_FILE);
+    if scenario_path.exists() {
+        let s = Scenario::from_file(&scenario_path).map_err(bad_input)?;
+        return vtol_sim::log_match::read_log_of(&s, &log_path).map_err(bad_input);
+    }
+    let limit = vtol_sim::log_match::MAX_LOG_CSV_BYTES;
+    let text = vtol_sim::bounded::read_to_string_at_most(&log_path, limit)
+        .map_err(|e| bad_input(format!("cannot read {}: {e}", log_path.display())))?;
+    Log::from_csv(&text, &log_path.display().to_string()).map_err(bad_input)
+}
+
 fn plot(
     dir: &Path,
     figures: &[FigureKind],
@@ -446,12 +458,10 @@ fn plot(
     quiet: bool,
 ) -> Result<(), Failure> {
     let size = size.unwrap_or(FIGURE_SIZE);
-    let log_path = dir.join(LOG_FILE);
-    let text = std::fs::read_to_string(&log_path)
-        .map_err(|e| bad_input(format!("cannot read {}: {e}", log_path.display())))?;
-    let log = Log::from_csv(&text, &log_path.display().to_string()).map_err(bad_input)?;
     let scenario_path = dir.join(SCENARIO_FILE);
     let s = Scenario::from_file(&scenario_path).map_err(bad_input)?;
+    // Only the log of this scenario's run (vehicles, horizon, log rate), read bounded.
+    let log = vtol_sim::log_match::read_log_of(&s, &dir.join(LOG_FILE)).map_err(bad_input)?;
     let kinds = if figures.is_empty() {
         s.output.figures.clone()
     } else {
