@@ -59,8 +59,8 @@ pub use integrator::{AdaptiveSolution, AdaptiveStep, AdaptiveStepper, Method, st
 pub use leader::{ConstantSchedule, FnSchedule, InputSchedule, LeaderInputs, SinusoidalTorque};
 pub use mixer::{QuadMixer, RotorCommand};
 pub use model::{
-    Inputs, LinearDrag, StateDerivative, VehicleParams, VehicleState, all_finite_parts, rhs,
-    rhs_with_force,
+    Inputs, LinearDrag, MIN_INERTIA_EIGEN_RATIO, StateDerivative, VehicleParams, VehicleState,
+    all_finite_parts, rhs, rhs_with_force,
 };
 pub use motor::MotorLag;
 

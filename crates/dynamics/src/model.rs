@@ -20,6 +20,12 @@ pub struct VehicleParams<T: RealField + Copy> {
     diagonal: Option<(Vector3<T>, Vector3<T>)>,
 }
 
+/// The smallest accepted ratio λ_min(J) / λ_max(J) of the inertia's eigenvalues (the
+/// inverse of its condition number): below it `J⁻¹` in (1b) amplifies rounding by more
+/// than 10⁶, and the vehicle is no longer a rigid body a quadrotor could be (a real body
+/// has each principal moment at most the sum of the other two).
+pub const MIN_INERTIA_EIGEN_RATIO: f64 = 1e-6;
+
 /// The diagonal of `m` if every off-diagonal entry is exactly zero.
 fn diagonal_of<T: RealField + Copy>(m: &Matrix3<T>) -> Option<Vector3<T>> {
     let off_zero = (0..3).all(|r| (0..3).all(|c| r == c || m[(r, c)] == T::zero()));
@@ -27,7 +33,8 @@ fn diagonal_of<T: RealField + Copy>(m: &Matrix3<T>) -> Option<Vector3<T>> {
 }
 
 impl<T: RealField + Copy> VehicleParams<T> {
-    /// Checks `m > 0` finite, `J` finite, symmetric and positive definite, `g` finite.
+    /// Checks `m > 0` finite, `J` finite, symmetric, positive definite and not nearly
+    /// singular (λ_min / λ_max ≥ [`MIN_INERTIA_EIGEN_RATIO`]), `g` finite.
     ///
     /// # Errors
     /// [`DynamicsError::InvalidParameter`] naming the first field that fails (`mass`,
@@ -84,6 +91,19 @@ impl<T: RealField + Copy> VehicleParams<T> {
                 value: to_f64(min_eig),
             });
         };
+        // Near-singular: bounded condition number (checked after positive definiteness,
+        // so the eigenvalues are positive and λ_max > 0).
+        let eig = inertia.symmetric_eigenvalues();
+        let ratio = eig.min() / eig.max();
+        // (`is_finite` first: a NaN ratio is refused too.)
+        if !ratio.is_finite() || ratio < nalgebra::convert::<f64, T>(MIN_INERTIA_EIGEN_RATIO) {
+            return Err(DynamicsError::InvalidParameter {
+                field: "inertia",
+                reason: "nearly singular: smallest / largest eigenvalue below \
+                         MIN_INERTIA_EIGEN_RATIO = 1e-6 (value: the ratio)",
+                value: to_f64(ratio),
+            });
+        }
         if !gravity.is_finite() {
             return Err(DynamicsError::InvalidParameter {
                 field: "gravity",

@@ -5,7 +5,8 @@
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
 use vtol_dynamics::{
-    AdaptiveStepper, DynamicsError, Inputs, Method, VehicleParams, VehicleState, step_zoh,
+    AdaptiveStepper, DynamicsError, Inputs, MIN_INERTIA_EIGEN_RATIO, Method, VehicleParams,
+    VehicleState, step_zoh,
 };
 
 fn field_of(e: &DynamicsError) -> &'static str {
@@ -94,11 +95,14 @@ proptest! {
                 }
             }
             Err(e) => {
-                // Refused only where an inverse really overflows.
+                // Refused only where an inverse really overflows or J is nearly singular.
                 let f = field_of(&e);
+                let ratio = d.iter().cloned().fold(f64::MAX, f64::min)
+                    / d.iter().cloned().fold(0.0, f64::max);
                 prop_assert!(
                     (f == "mass" && !(1.0 / m).is_finite())
-                        || (f == "inertia" && d.iter().any(|x| !(1.0 / x).is_finite())),
+                        || (f == "inertia" && d.iter().any(|x| !(1.0 / x).is_finite()))
+                        || (f == "inertia" && ratio < MIN_INERTIA_EIGEN_RATIO),
                     "{e} for m {m:e}, J {d:?}");
             }
         }

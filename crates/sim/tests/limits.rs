@@ -194,3 +194,23 @@ fn a_scenario_broken_at_the_first_step_is_refused_by_check_runnable() {
         }
     }
 }
+
+/// A nearly singular inertia (λ_min / λ_max below `MIN_INERTIA_EIGEN_RATIO`), diagonal or
+/// full, is refused by validation naming `vehicle.inertia_kg_m2` and the limit; a merely
+/// unequal one (ratio 1e-3) is accepted.
+#[test]
+fn nearly_singular_inertia_is_refused_naming_the_field_and_the_limit() {
+    let from = "inertia_kg_m2 = { diagonal = [0.1, 0.2, 0.3] }";
+    for to in [
+        "inertia_kg_m2 = { diagonal = [0.1, 1e-9, 0.3] }",
+        // Full: eigenvalues 0.2 ± 0.2(1 − 1e-8) and 0.3: ratio ≈ 5e-9 / 0.3.
+        "inertia_kg_m2 = { full = [[0.2, 0.199999998, 0.0], [0.199999998, 0.2, 0.0], [0.0, 0.0, 0.3]] }",
+    ] {
+        let e = refused(&[(from, to)], "");
+        assert!(e.contains("vehicle.inertia_kg_m2"), "{e}");
+        assert!(e.contains("MIN_INERTIA_EIGEN_RATIO = 1e-6"), "{e}");
+    }
+    let ok = PAPER.replacen(from, "inertia_kg_m2 = { diagonal = [0.1, 3e-4, 0.3] }", 1);
+    assert_ne!(ok, PAPER);
+    Scenario::from_toml_str(&ok).expect("ratio 1e-3 is a valid (unusual) vehicle");
+}
