@@ -42,6 +42,12 @@ use crate::error::ScenarioError;
 pub const MAX_DELAY_PERIODS: usize = 10_000;
 /// Largest accepted `faults.wind.gust_components` (sinusoids per gust axis).
 pub const MAX_GUST_COMPONENTS: usize = 1_000;
+/// Largest accepted number of buffered messages, vehicles × (`faults.delay_periods` + 1)
+/// (each vehicle keeps a ring of its last messages, about 216 bytes each).
+pub const MAX_DELAY_SLOTS: usize = 2_000_000;
+/// Largest accepted number of gust sinusoids, vehicles × 3 axes ×
+/// `faults.wind.gust_components` (16 bytes each, all summed at every evaluation).
+pub const MAX_GUST_TERMS: usize = 3_000_000;
 
 /// The `[faults]` table.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -245,6 +251,35 @@ impl FaultsSpec {
                     w.gust_components
                 ),
             ));
+        }
+        // The buffers they size are per vehicle: bound the products too.
+        let nodes = graph.nodes();
+        let slots = nodes.checked_mul(self.delay_periods + 1);
+        if self.delay_periods > 0 && slots.is_none_or(|n| n > MAX_DELAY_SLOTS) {
+            return Err(ScenarioError::invalid(
+                "faults.delay_periods",
+                &format!(
+                    "is {}: {nodes} vehicles × {} buffered messages exceed \
+                     MAX_DELAY_SLOTS = {MAX_DELAY_SLOTS}",
+                    self.delay_periods,
+                    self.delay_periods + 1
+                ),
+            ));
+        }
+        if let Some(w) = &self.wind
+            && w.gust_amplitude_n > 0.0
+        {
+            let terms = nodes.checked_mul(3 * w.gust_components);
+            if terms.is_none_or(|n| n > MAX_GUST_TERMS) {
+                return Err(ScenarioError::invalid(
+                    "faults.wind.gust_components",
+                    &format!(
+                        "is {}: {nodes} vehicles × 3 axes × {} sinusoids exceed \
+                         MAX_GUST_TERMS = {MAX_GUST_TERMS}",
+                        w.gust_components, w.gust_components
+                    ),
+                ));
+            }
         }
         self.config().validate(graph).map_err(|e| fault_error(&e))
     }

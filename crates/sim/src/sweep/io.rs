@@ -12,12 +12,12 @@ use crate::atomic::{commit, discard, temp_sibling};
 use crate::error::OutputError;
 use crate::output::SCENARIO_FILE;
 use crate::scenario::Scenario;
-use crate::sweep::SweepError;
 use crate::sweep::figures::{SweepFigure, draw_figure};
 use crate::sweep::sample::SampleOutcome;
 use crate::sweep::shard::Shard;
 use crate::sweep::stats::SweepSummary;
 use crate::sweep::table;
+use crate::sweep::{MAX_SAMPLES, SweepError};
 
 /// The per-sample CSV.
 pub const SAMPLES_FILE: &str = "samples.csv";
@@ -143,6 +143,9 @@ fn stage_all(
     staged.commit()
 }
 
+/// The most bytes of a `sweep.json` read back (its per-sample errors included).
+pub const MAX_SWEEP_JSON_BYTES: u64 = 256 << 20;
+
 /// One shard folder read back.
 #[derive(Debug, Clone)]
 pub(crate) struct ShardDir {
@@ -158,16 +161,18 @@ pub(crate) struct ShardDir {
 
 /// Reads a sweep folder (one shard or a whole sweep).
 pub(crate) fn read_shard(dir: &Path) -> Result<ShardDir, SweepError> {
-    let read = |name: &str| {
+    // Each file is read within the size a sweep of MAX_SAMPLES samples writes.
+    let read = |name: &str, limit: u64| {
         let path = dir.join(name);
-        std::fs::read_to_string(&path)
+        crate::bounded::read_to_string_at_most(&path, limit)
             .map_err(|e| SweepError::Merge(format!("cannot read {}: {e}", path.display())))
     };
-    let scenario_text = read(SCENARIO_FILE)?;
-    let json = read(SWEEP_FILE)?;
+    let scenario_text = read(SCENARIO_FILE, crate::bounded::MAX_SCENARIO_BYTES)?;
+    let json = read(SWEEP_FILE, MAX_SWEEP_JSON_BYTES)?;
     let summary: SweepSummary = serde_json::from_str(&json)
         .map_err(|e| SweepError::Merge(format!("{}: {e}", dir.join(SWEEP_FILE).display())))?;
-    let outcomes = table::from_csv(&read(SAMPLES_FILE)?)
+    let samples_limit = (MAX_SAMPLES as u64 + 1) * table::HEADER.len() as u64 * 40;
+    let outcomes = table::from_csv(&read(SAMPLES_FILE, samples_limit)?)
         .map_err(|e| SweepError::Merge(format!("{}, {e}", dir.join(SAMPLES_FILE).display())))?;
     Ok(ShardDir {
         dir: dir.to_path_buf(),
@@ -202,6 +207,17 @@ pub(crate) fn merge(mut shards: Vec<ShardDir>) -> Result<Merged, SweepError> {
         first.summary.shard.count,
     );
     let first_dir = first.dir.display().to_string();
+    // Counts from a file: bounded before any loop or allocation over them.
+    if samples == 0 || samples > MAX_SAMPLES {
+        return bad(format!(
+            "{first_dir}: a sweep of {samples} samples (1 to MAX_SAMPLES = {MAX_SAMPLES})"
+        ));
+    }
+    if count == 0 || count > samples {
+        return bad(format!(
+            "{first_dir}: a {count}-way split of {samples} samples (1 to {samples} shards)"
+        ));
+    }
     let first_text = first.scenario_text.clone();
     for s in &shards {
         let d = s.dir.display();
@@ -230,9 +246,12 @@ pub(crate) fn merge(mut shards: Vec<ShardDir>) -> Result<Merged, SweepError> {
                 m.shard, m.shard.count
             ));
         }
+        if m.shard.index == 0 || m.shard.index > count {
+            return bad(format!("{d}: shard {} is not K/N with 1 ≤ K ≤ N", m.shard));
+        }
         let range = m.shard.range(samples);
-        let held: Vec<usize> = s.outcomes.iter().map(|o| o.sample).collect();
-        if held != range.clone().collect::<Vec<_>>() || m.count != held.len() {
+        let held = s.outcomes.iter().map(|o| o.sample);
+        if !held.eq(range.clone()) || m.count != s.outcomes.len() {
             return bad(format!(
                 "{d}: samples.csv does not hold exactly samples {}..{} of shard {}",
                 range.start, range.end, m.shard

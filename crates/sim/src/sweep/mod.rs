@@ -66,6 +66,13 @@ impl SweepError {
     }
 }
 
+/// The most samples of one sweep (all shards together): the outcomes are held in memory
+/// (a few hundred bytes each) and merged in one process.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// The most worker threads of one sweep process (`--threads`).
+pub const MAX_THREADS: usize = 1024;
+
 /// A sweep to run: the scenario (whose `sweep` table holds the effective ranges), the
 /// seed, the number of samples and the shard of them to run.
 #[derive(Debug, Clone, PartialEq)]
@@ -92,6 +99,11 @@ impl SweepPlan {
             return Err(SweepError::Argument(
                 "--samples 0: a sweep needs at least one sample".into(),
             ));
+        }
+        if samples > MAX_SAMPLES {
+            return Err(SweepError::Argument(format!(
+                "--samples {samples}: more than MAX_SAMPLES = {MAX_SAMPLES}"
+            )));
         }
         if shard.index == 0 || shard.index > shard.count {
             return Err(SweepError::Argument(format!(
@@ -151,6 +163,9 @@ pub fn run_sweep(
         Some(0) => Err(SweepError::Argument(
             "--threads 0: at least one worker thread is needed".into(),
         )),
+        Some(k) if k > MAX_THREADS => Err(SweepError::Argument(format!(
+            "--threads {k}: more than MAX_THREADS = {MAX_THREADS}"
+        ))),
         Some(k) => {
             let pool = rayon::ThreadPoolBuilder::new()
                 .num_threads(k)
