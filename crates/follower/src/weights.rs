@@ -15,11 +15,27 @@ use nalgebra::RealField;
 /// The default `λ_ij` for a non-first parent (the paper gives no value: docs/errata.md, "λ defaults, horizon and step").
 pub const DEFAULT_LAMBDA: f64 = 0.5;
 
+/// "for edge c ← p", or "for the non-first parents" for the default (tied to no edge).
+struct Edge<'a>(&'a &'static str, &'a usize, &'a usize);
+
+impl core::fmt::Display for Edge<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if *self.0 == "default_lambda" {
+            f.write_str("for the non-first parents")
+        } else {
+            write!(f, "for edge {} ← {}", self.1, self.2)
+        }
+    }
+}
+
 /// Why a `λ` configuration was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum WeightError {
     /// A `λ` outside the open interval `(0, 1)` required by eq. (28) for non-first parents.
-    #[error("`{field}` λ = {value} for edge {child} ← {parent} must lie in (0, 1) (eq. (28))")]
+    #[error(
+        "`{field}` λ = {value} {} must lie in (0, 1) (eq. (28))",
+        Edge(.field, .child, .parent)
+    )]
     LambdaOutOfRange {
         /// `default_lambda` or `overrides`.
         field: &'static str,

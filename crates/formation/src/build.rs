@@ -73,6 +73,25 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                 (k + 1) as f64,
             ));
         }
+        // Attitudes must be rotations (a `Rotation3` can be built unchecked from any
+        // matrix): max |RᵀR − I| within `rotation_tolerance`, det R > 0.
+        let not_rotation = |s: &vtol_dynamics::VehicleState<T>| {
+            vtol_so3::check_rotation(s.attitude.matrix(), vtol_so3::rotation_tolerance()).is_err()
+        };
+        if not_rotation(&leader) {
+            return Err(invalid(
+                "leader",
+                "attitude is not a rotation (RᵀR ≠ I or det R < 0)",
+                f64::NAN,
+            ));
+        }
+        if let Some(k) = followers.iter().position(not_rotation) {
+            return Err(invalid(
+                "followers",
+                "attitude is not a rotation (RᵀR ≠ I or det R < 0; value: the follower)",
+                (k + 1) as f64,
+            ));
+        }
         if let Some(k) = offsets.iter().position(|d| !all_finite(d)) {
             return Err(invalid(
                 "offsets",

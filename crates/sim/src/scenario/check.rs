@@ -166,7 +166,7 @@ impl Scenario {
             };
             ScenarioError::invalid(&path, &reason)
         })?;
-        // The lower crate's error names an edge "0 ← 0" (none); the field is the default.
+        // Named as the scenario key (the default λ is tied to no edge).
         let default = self.graph.default_lambda;
         let mut config = LambdaConfig::new(default).map_err(|_| {
             ScenarioError::invalid(
