@@ -11,7 +11,7 @@
 //! process (limited to 4 GiB of address space) so that an abort is survived: the parent
 //! restarts the child after the input that killed it. In the child a panic hook counts
 //! panics and `catch_unwind` keeps going; a watchdog thread reports an input that runs
-//! longer than `--timeout-ms` as a hang and ends the child. Every panic, abort, hang and
+//! longer than `--timeout-ms`, in wall time and in CPU time, as a hang and ends the child. Every panic, abort, hang and
 //! `Ok` with a non-finite figure is written to the corpus folder (`--corpus`, default
 //! `crates/sim/tests/fuzz_corpus/new/`) as a TOML file whose first line says what
 //! happened; `tests/fuzz_corpus.rs` replays the kept ones. Exit status: 0 when nothing
@@ -40,6 +40,9 @@ struct Args {
     corpus: PathBuf,
     timeout_ms: u64,
     child_start: Option<u64>,
+    /// Where the running input is kept for the parent (`--inflight`; default in /dev/shm
+    /// when it exists: a file written twice per input on a disk slowed the run 7×).
+    inflight: PathBuf,
     /// `--allow-nonfinite`: report `Ok` with a non-finite figure, don't fail on it (a
     /// known open class of vtol-sim (non-finite results of huge inputs); drop the flag from
     /// `.ci/run` once it is fixed).
@@ -55,6 +58,7 @@ fn parse_args() -> Args {
         corpus: root.join("tests/fuzz_corpus/new"),
         timeout_ms: 10_000,
         child_start: None,
+        inflight: PathBuf::new(),
         allow_nonfinite: false,
     };
     let argv: Vec<String> = std::env::args().skip(1).collect();
@@ -68,6 +72,7 @@ fn parse_args() -> Args {
             "--corpus" => a.corpus = PathBuf::from(val),
             "--timeout-ms" => a.timeout_ms = val.parse().expect("--timeout-ms N"),
             "--child" => a.child_start = Some(val.parse().expect("--child START")),
+            "--inflight" => a.inflight = PathBuf::from(val),
             "--allow-nonfinite" => {
                 a.allow_nonfinite = true;
                 i += 1;
@@ -79,6 +84,14 @@ fn parse_args() -> Args {
             }
         }
         i += 2;
+    }
+    if a.inflight.as_os_str().is_empty() {
+        let shm = Path::new("/dev/shm");
+        a.inflight = if shm.is_dir() {
+            shm.join(format!("vtol-fuzz-{}.inflight", std::process::id()))
+        } else {
+            a.corpus.join(".inflight")
+        };
     }
     a
 }
@@ -143,7 +156,7 @@ fn site(msg: &str) -> String {
 
 fn child(args: &Args, start: u64) {
     let seeds = seeds();
-    let inflight = args.corpus.join(".inflight");
+    let inflight = args.inflight.clone();
     let _ = std::fs::create_dir_all(&args.corpus);
     let last_panic = Arc::new(Mutex::new(String::new()));
     {
@@ -169,12 +182,22 @@ fn child(args: &Args, start: u64) {
         let (corpus, limit) = (args.corpus.clone(), args.timeout_ms);
         let inflight = inflight.clone();
         std::thread::spawn(move || {
+            // The process's CPU time when this input was first seen: on a loaded machine
+            // (the long run is `nice`d) wall time alone reports starvation as a hang.
+            let mut seen = (u64::MAX, cpu_ms());
             loop {
                 std::thread::sleep(Duration::from_millis(100));
                 let i = current.0.load(Ordering::SeqCst);
                 let since = current.1.load(Ordering::SeqCst);
                 let now = epoch.elapsed().as_millis() as u64;
-                if i != u64::MAX && now.saturating_sub(since) > limit {
+                if i != seen.0 {
+                    seen = (i, cpu_ms());
+                }
+                let busy = match (cpu_ms(), seen.1) {
+                    (Some(c), Some(c0)) => c.saturating_sub(c0) > limit,
+                    _ => true,
+                };
+                if i != u64::MAX && now.saturating_sub(since) > limit && busy {
                     let text = std::fs::read_to_string(&inflight).unwrap_or_default();
                     let text = text.split_once('\n').map(|x| x.1).unwrap_or("").to_string();
                     let p = save(
@@ -257,6 +280,18 @@ fn child(args: &Args, start: u64) {
     println!("DONE {i}");
 }
 
+/// This process's user + system CPU time in ms (`/proc/self/stat`; `None` elsewhere).
+fn cpu_ms() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which may hold spaces) in parentheses.
+    let rest = stat.rsplit_once(')')?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    // utime and stime are fields 14 and 15 of the whole line, 12 and 13 here (0-based
+    // 11, 12), in clock ticks (USER_HZ = 100 on Linux).
+    let ticks = f.get(11)?.parse::<u64>().ok()? + f.get(12)?.parse::<u64>().ok()?;
+    Some(ticks * 10)
+}
+
 /// A cumulative stats line on stdout (every 100 inputs and at the end; the parent keeps
 /// the last one, so an abort loses at most the categories of 100 inputs, not their count).
 fn print_stats(next: u64, counts: &HashMap<&'static str, u64>) {
@@ -303,6 +338,8 @@ fn parent(args: &Args) -> i32 {
             .args(["--timeout-ms", &args.timeout_ms.to_string()])
             .arg("--corpus")
             .arg(&args.corpus)
+            .arg("--inflight")
+            .arg(&args.inflight)
             .stderr(Stdio::inherit())
             .output()
             .expect("spawn the fuzz child");
@@ -332,8 +369,7 @@ fn parent(args: &Args) -> i32 {
             }
             _ => {
                 aborts += 1;
-                let text =
-                    std::fs::read_to_string(args.corpus.join(".inflight")).unwrap_or_default();
+                let text = std::fs::read_to_string(&args.inflight).unwrap_or_default();
                 let (idx, body) = text.split_once('\n').unwrap_or(("", ""));
                 let idx: u64 = idx.parse().unwrap_or(next);
                 let p = save(
@@ -347,7 +383,7 @@ fn parent(args: &Args) -> i32 {
             }
         }
     }
-    let _ = std::fs::remove_file(args.corpus.join(".inflight"));
+    let _ = std::fs::remove_file(&args.inflight);
     let ran: u64 = totals.iter().sum::<u64>() + aborts + hangs;
     println!(
         "fuzz: {ran} inputs in {:.1} s (seed {}): {}, aborts {aborts}, hangs {hangs}",
