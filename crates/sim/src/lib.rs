@@ -17,8 +17,10 @@
 
 pub mod animate;
 mod atomic;
+pub mod bounded;
 pub mod error;
 pub mod log;
+pub mod log_match;
 pub mod metrics;
 pub mod output;
 pub mod pipeline;
@@ -26,6 +28,7 @@ pub mod plot;
 pub mod runner;
 pub mod scenario;
 pub mod setup;
+pub mod signals;
 pub mod summary;
 pub mod sweep;
 
