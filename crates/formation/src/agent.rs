@@ -2,7 +2,7 @@
 //! writes (its edges, its last message), and the rarely touched fault machinery.
 
 use nalgebra::RealField;
-use vtol_control::TrackingReference;
+use vtol_control::{HeadingState, TrackingReference};
 use vtol_dynamics::{Inputs, QuadMixer, VehicleParams, VehicleState};
 
 use crate::faults::{FollowerStatus, NoiseSample, SensorNoise};
@@ -67,6 +67,10 @@ pub(crate) struct Agent<T: RealField + Copy> {
     /// level), kept out of line so that a level of agents (what every evaluation walks)
     /// stays dense.
     pub(crate) cold: Box<Cold<T>>,
+    /// The hybrid heading's logic state for this control period, chosen at the recording
+    /// evaluation ([`vtol_control::TrackingLaw::select_heading`]) and held at every stage
+    /// (the primary, unchanged, for a law without a hybrid heading).
+    pub(crate) heading: HeadingState,
 }
 
 /// The rarely touched part of an [`Agent`].

@@ -2,7 +2,7 @@
 //! edge table with `λ` (28) and `γ` (30), and every buffer sized once.
 
 use nalgebra::{RealField, Vector3};
-use vtol_control::{Gains, LawOutput, TrackingLaw};
+use vtol_control::{Gains, HeadingState, LawOutput, TrackingLaw};
 use vtol_dynamics::{Inputs, LeaderInputs, MultiStepper, VehicleParams};
 use vtol_so3::{all_finite, to_f64};
 
@@ -229,6 +229,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     act_gamma: Vec::with_capacity(reserve),
                     delay: DelayLine::new(delay, blank),
                 }),
+                heading: HeadingState::PRIMARY,
             });
         }
         let blank_record = Record {
@@ -241,6 +242,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             },
             vl: blank_vl,
             held: false,
+            heading: HeadingState::PRIMARY,
         };
         // A publisher's offset goes with its stage messages (its children read it there).
         let staged = slot_node

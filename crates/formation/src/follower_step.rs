@@ -3,7 +3,9 @@
 //! every follower once its parents are done.
 
 use nalgebra::RealField;
-use vtol_control::{ControlOutput, Controller, LawOutput, TrackingLaw, TrackingReference};
+use vtol_control::{
+    ControlOutput, Controller, HeadingState, LawOutput, TrackingLaw, TrackingReference,
+};
 use vtol_dynamics::{Inputs, VehicleState};
 
 use crate::agent::{Agent, Edges, Shared};
@@ -69,9 +71,12 @@ impl<T: RealField + Copy> Agent<T> {
             None => truth,
         };
         let reference = self.reference(rec, fleet, parents, ev)?;
+        if ev.record {
+            self.heading = self.select_heading(rec, sh, measured, &reference, ev)?;
+        }
         let law = sh
             .law
-            .evaluate_law(measured, &reference)
+            .evaluate_law_with(measured, &reference, self.heading)
             .map_err(|e| FormationError::control(self.node, e))?;
         self.publish(sh, measured, &law);
         let inputs = self.actuate(sh, &law, ev)?;
@@ -79,6 +84,24 @@ impl<T: RealField + Copy> Agent<T> {
             self.record(rec, measured, &law, ev, sh.delay);
         }
         Ok(inputs)
+    }
+
+    /// The heading logic state for this control period: the law's selection
+    /// ([`TrackingLaw::select_heading`]) from the last good recorded one (a failed
+    /// evaluation is not remembered), on the measured state and this period's reference.
+    #[inline(always)]
+    fn select_heading<L: TrackingLaw<T>>(
+        &self,
+        rec: &Records<T>,
+        sh: &Shared<T, L>,
+        measured: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+        ev: Eval,
+    ) -> Result<HeadingState, FormationError> {
+        let prev = rec.get(ev.w ^ 1).map_or(self.heading, |r| r.heading);
+        sh.law
+            .select_heading(measured, reference, prev)
+            .map_err(|e| FormationError::control(self.node, e))
     }
 
     /// The state the law sees: `truth` with this period's sensor noise, if any (`None`:
@@ -221,13 +244,15 @@ impl<T: RealField + Copy> Agent<T> {
             r.measured = *measured;
             r.law = *law;
             r.held = self.orphan && self.cold.held.is_some();
+            r.heading = self.heading;
         }
         self.cold.delay.push(&self.sent, ev.epoch, delay);
     }
 
     /// The full control output of the last recorded evaluation, with the diagnostics:
     /// the controller on the recorded measured state and reference (the hold of an
-    /// orphan, else the recorded virtual leader's), bit for bit the law that ran.
+    /// orphan, else the recorded virtual leader's) with the recorded heading state, bit for
+    /// bit the law that ran.
     pub(crate) fn recorded_output(
         &self,
         rec: &Records<T>,
@@ -240,7 +265,7 @@ impl<T: RealField + Copy> Agent<T> {
             _ => rec.vl.reference(&self.sent.offset),
         };
         sh.law
-            .evaluate(&rec.measured, &reference)
+            .evaluate_with(&rec.measured, &reference, rec.heading)
             .map_err(|e| FormationError::control(self.node, e))
     }
 }

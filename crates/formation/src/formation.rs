@@ -18,7 +18,7 @@
 //! [`hover_leader`].
 
 use nalgebra::{RealField, Vector3};
-use vtol_control::{ControlOutput, Controller, Gains, LawOutput, TrackingLaw};
+use vtol_control::{ControlOutput, Controller, Gains, HeadingState, LawOutput, TrackingLaw};
 use vtol_dynamics::{Inputs, LeaderInputs, Method, MultiStepper, VehicleParams, VehicleState};
 use vtol_so3::to_f64;
 
@@ -283,6 +283,14 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
     pub fn law_output(&self, follower: usize) -> Option<&LawOutput<T>> {
         self.follower_agent(follower)
             .map(|(_, r)| &current(r, self.agents.cur).law)
+    }
+
+    /// Follower `i`'s hybrid heading logic state (`i` in `1..=n`): the heading reference
+    /// the law ran with at the last recorded evaluation and the jumps so far (always the
+    /// primary `b1d`, no jumps, for a law without a hybrid heading).
+    pub fn heading(&self, follower: usize) -> Option<HeadingState> {
+        self.follower_agent(follower)
+            .map(|(_, r)| current(r, self.agents.cur).heading)
     }
 
     /// The virtual leaders recorded with [`Formation::law_outputs`], followers `1..=n` in

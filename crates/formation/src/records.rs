@@ -3,7 +3,7 @@
 //! evaluation leaves the last good one.
 
 use nalgebra::RealField;
-use vtol_control::LawOutput;
+use vtol_control::{HeadingState, LawOutput};
 use vtol_dynamics::VehicleState;
 
 use crate::virtual_leader::VirtualLeader;
@@ -20,6 +20,9 @@ pub(crate) struct Record<T: RealField + Copy> {
     pub(crate) vl: VirtualLeader<T>,
     /// Whether the reference was the orphan's hold (`Cold::held`) rather than `vl`'s.
     pub(crate) held: bool,
+    /// The heading logic state the law ran with (the hysteresis' memory: the next
+    /// recording evaluation selects from the last good one).
+    pub(crate) heading: HeadingState,
 }
 
 /// What each period's first evaluation recorded, double-buffered: the evaluation writes

@@ -3,6 +3,7 @@
 //! so that no parallel test disturbs the count.
 
 use nalgebra::Vector3;
+use vtol_control::{Controller, HeadingMode, HybridHeading};
 use vtol_dynamics::VehicleState;
 use vtol_formation::{
     ControlMode, FaultConfig, Formation, KinematicsMode, ParentLoss, RotorLimits, SensorNoise,
@@ -17,6 +18,7 @@ fn formation(
     kinematics: KinematicsMode,
     control: ControlMode<f64>,
     faults: FaultConfig,
+    hybrid: bool,
 ) -> Formation<f64> {
     let graph = layered(12, 3, 3, 42).unwrap();
     let offsets: Vec<_> = (0..12)
@@ -36,7 +38,15 @@ fn formation(
     cfg.kinematics = kinematics;
     cfg.control = control;
     cfg.faults = faults;
-    Formation::new(cfg).unwrap()
+    if hybrid {
+        // One heading logic state per follower, selected at every recorded evaluation.
+        let law = Controller::new(cfg.params, cfg.gains, cfg.f_min)
+            .and_then(|c| c.with_heading(HeadingMode::Hybrid(HybridHeading::default())))
+            .unwrap();
+        Formation::with_law(cfg, law, None).unwrap()
+    } else {
+        Formation::new(cfg).unwrap()
+    }
 }
 
 /// Every fault on, with parent losses (one leaving an orphan) inside the counted window.
@@ -89,12 +99,14 @@ fn formation_step_does_not_allocate() {
             ControlMode::Continuous,
             ControlMode::ZeroOrderHold { period: 0.013 },
         ] {
-            for (faults, parallel) in [
-                (FaultConfig::default(), false),
-                (all_faults(), false),
-                (all_faults(), true),
+            for (faults, parallel, hybrid) in [
+                (FaultConfig::default(), false, false),
+                (FaultConfig::default(), false, true),
+                (all_faults(), false, false),
+                (all_faults(), false, true),
+                (all_faults(), true, false),
             ] {
-                let mut f = formation(kinematics, control, faults.clone());
+                let mut f = formation(kinematics, control, faults.clone(), hybrid);
                 #[cfg(feature = "parallel")]
                 f.set_parallel(parallel);
                 #[cfg(not(feature = "parallel"))]
