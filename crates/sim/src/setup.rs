@@ -6,7 +6,7 @@
 
 use crate::scenario::check::check_first_rotation;
 use nalgebra::Vector3;
-use vtol_control::{ControlError, Gains};
+use vtol_control::{ControlError, Controller, Gains, HeadingMode};
 use vtol_dynamics::{ConstantSchedule, InputSchedule, SinusoidalTorque, VehicleState};
 use vtol_formation::{ControlMode, Formation, FormationConfig, FormationError};
 
@@ -151,6 +151,32 @@ pub fn config_with(
     Ok(config)
 }
 
+/// The heading mode of the scenario's `simulation.heading` (and its optional
+/// `[simulation.hybrid_heading]` thresholds), checked.
+pub fn heading_mode(s: &Scenario) -> Result<HeadingMode<f64>, ScenarioError> {
+    scenario::heading::heading_mode(s.simulation.heading, s.simulation.hybrid_heading.as_ref())
+}
+
+/// The followers' law: the paper's controller (Theorem 1 checked by `Controller::new`)
+/// with the heading `mode` (`Controller::with_heading`).
+pub fn make_law(
+    config: &FormationConfig<f64>,
+    mode: HeadingMode<f64>,
+) -> Result<Controller<f64>, FormationError> {
+    Controller::new(config.params, config.gains, config.f_min)
+        .and_then(|c| c.with_heading(mode))
+        .map_err(FormationError::Controller)
+}
+
+/// The formation of `config` with every follower flying [`make_law`]'s controller.
+pub fn formation(
+    config: FormationConfig<f64>,
+    mode: HeadingMode<f64>,
+) -> Result<Formation<f64>, FormationError> {
+    let law = make_law(&config, mode)?;
+    Formation::with_law(config, law, None)
+}
+
 /// Builds the formation of a (validated) scenario and checks the initial attitude errors
 /// against Lemma 4's domain `D` (with the margin [`DOMAIN_MARGIN`]).
 pub fn build(s: &Scenario) -> Result<Formation<f64>, ScenarioError> {
@@ -162,7 +188,7 @@ pub fn build_with(
     s: &Scenario,
     followers: Vec<VehicleState<f64>>,
 ) -> Result<Formation<f64>, ScenarioError> {
-    let formation = Formation::new(config_with(s, followers)?).map_err(build_error)?;
+    let formation = formation(config_with(s, followers)?, heading_mode(s)?).map_err(build_error)?;
     check_domain(&formation)?;
     check_first_step(s, &formation)?;
     Ok(formation)

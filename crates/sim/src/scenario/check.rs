@@ -31,6 +31,10 @@ impl Scenario {
         let params = self.vehicle.params()?;
         self.validate_thrust_bound()?;
         self.validate_gains(params)?;
+        super::heading::heading_mode(
+            self.simulation.heading,
+            self.simulation.hybrid_heading.as_ref(),
+        )?;
         let dt = self.simulation.integrator.step_s;
         let leader = self.leader.initial_state()?;
         check_first_rotation(

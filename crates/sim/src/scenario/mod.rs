@@ -24,6 +24,7 @@
 
 pub mod check;
 pub mod faults;
+pub mod heading;
 pub mod sweep;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
@@ -236,6 +237,13 @@ pub struct Simulation {
     pub kinematics: KinematicsMode,
     /// Log rate, Hz; its period must be a whole number of integrator steps.
     pub log_rate_hz: f64,
+    /// The heading near the Remark 4 singularity: `hybrid` (the default) or `blend`
+    /// ([`heading`]).
+    #[serde(default, skip_serializing_if = "heading::HeadingKey::is_default")]
+    pub heading: heading::HeadingKey,
+    /// The hybrid heading's thresholds (optional; only with `heading = "hybrid"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hybrid_heading: Option<heading::HybridHeadingSpec>,
 }
 
 /// Integrator method and step.

@@ -237,9 +237,10 @@ pub fn draw(
         }
     }
     let (graph, _) = s.graph().map_err(|e| fail(e.to_string(), 0))?;
+    let heading = setup::heading_mode(&s).map_err(|e| fail(e.to_string(), 0))?;
     let build = |states: &[VehicleState<f64>]| {
         let config = setup::config_with(&s, states.to_vec()).map_err(|e| e.to_string())?;
-        Ok::<_, String>(Formation::new(config))
+        Ok::<_, String>(setup::formation(config, heading))
     };
 
     let mut draws = vec![0usize; n];
