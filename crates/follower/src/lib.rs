@@ -56,11 +56,13 @@ extern crate std;
 
 mod follower;
 pub mod message;
+pub mod thrust_floor;
 pub mod virtual_leader;
 pub mod weights;
 
 pub use follower::{Follower, FollowerError, FollowerOutput};
 pub use message::Message;
+pub use thrust_floor::ThrustFloor;
 pub use virtual_leader::{
     KinematicsMode, ParentTerms, ParentView, Published, VirtualLeader, VirtualLeaderError,
     virtual_leader, virtual_leader_from,

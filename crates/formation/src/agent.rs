@@ -9,6 +9,7 @@ use crate::faults::{FollowerStatus, NoiseSample, SensorNoise};
 use crate::link::{DelayLine, Posted};
 use crate::message::Message;
 use crate::virtual_leader::{KinematicsMode, ParentTerms, Published};
+use vtol_follower::ThrustFloor;
 
 /// The immutable part of an evaluation, shared by all followers (and threads).
 pub(crate) struct Shared<T: RealField + Copy, L> {
@@ -25,6 +26,8 @@ pub(crate) struct Shared<T: RealField + Copy, L> {
     /// then the sender's stage state, which children read in place from the integrator's
     /// states (`Message::state` is not written).
     pub(crate) state_in_place: bool,
+    /// The lower bound on the inherited feed-forward, if any (`vtol_follower::thrust_floor`).
+    pub(crate) thrust_floor: Option<ThrustFloor<T>>,
 }
 
 /// The graph's edges in compressed rows by agent slot: agent `a`'s edges are

@@ -42,6 +42,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             control,
             t0,
             faults,
+            thrust_floor,
         } = config;
         let n = graph.followers();
         let invalid = |field, reason, value: f64| FormationError::InvalidConfig {
@@ -65,6 +66,15 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
         }
         if !leader.is_finite() {
             return Err(invalid("leader", "state must be finite", f64::NAN));
+        }
+        if let Some(fl) = &thrust_floor
+            && !fl.is_valid()
+        {
+            return Err(invalid(
+                "thrust_floor",
+                "needs finite 0 <= lower < upper (value: lower)",
+                to_f64(fl.lower),
+            ));
         }
         if let Some(k) = followers.iter().position(|s| !s.is_finite()) {
             return Err(invalid(
@@ -273,6 +283,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     && delay == 0
                     && faults.sensor_noise.is_none()
                     && losses.is_empty(),
+                thrust_floor,
             },
             schedule,
             link,

@@ -155,6 +155,27 @@ impl Certificate {
         self.min_margin() > 0.0
     }
 
+    /// The certificate of the same formation flying the inherited-thrust floor
+    /// (`vtol_follower::thrust_floor`) with lower bound `lower`, N: the floored
+    /// reference satisfies `a'_ffᵀ R_vt e₃ ≥ lower/m`, hence `m‖a'_ff‖ ≥ lower` whatever
+    /// the parents do, so every follower's guaranteed thrust is at least `lower` (and its
+    /// margin at least `lower − m(k1 + k2)`) at every depth.
+    pub fn with_thrust_floor(&self, lower: f64) -> Self {
+        let followers = self
+            .followers
+            .iter()
+            .map(|c| {
+                let thrust_lower = c.thrust_lower.max(lower);
+                FollowerCertificate {
+                    thrust_lower,
+                    margin: thrust_lower - c.bound,
+                    ..*c
+                }
+            })
+            .collect();
+        Self { followers }
+    }
+
     /// One line per follower whose margin is not positive, with the numbers (for a
     /// scenario's validation warnings).
     pub fn warnings(&self) -> Vec<String> {

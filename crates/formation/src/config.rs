@@ -9,6 +9,7 @@ use crate::faults::FaultConfig;
 use crate::graph::Graph;
 use crate::virtual_leader::KinematicsMode;
 use crate::weights::LambdaConfig;
+use vtol_follower::ThrustFloor;
 
 /// When the followers' control law is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -58,6 +59,9 @@ pub struct FormationConfig<T: RealField + Copy> {
     pub t0: T,
     /// Faults and disturbances (default: none).
     pub faults: FaultConfig,
+    /// A lower bound on the feed-forward each follower inherits from its parents
+    /// (`vtol_follower::thrust_floor`; default `None`: (33) as printed).
+    pub thrust_floor: Option<ThrustFloor<T>>,
 }
 
 impl<T: RealField + Copy> FormationConfig<T> {
@@ -90,6 +94,7 @@ impl<T: RealField + Copy> FormationConfig<T> {
             control: ControlMode::Continuous,
             t0: T::zero(),
             faults: FaultConfig::default(),
+            thrust_floor: None,
         }
     }
 }

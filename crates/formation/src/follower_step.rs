@@ -172,13 +172,16 @@ impl<T: RealField + Copy> Agent<T> {
             Parents::Inbox(&cold.inbox)
         };
         let sh = fleet.shared;
-        let vl =
+        let mut vl =
             read_virtual_leader(&sh.params, sh.kinematics, parents, live).map_err(|source| {
                 FormationError::VirtualLeader {
                     follower: i,
                     source,
                 }
             })?;
+        if let Some(floor) = &sh.thrust_floor {
+            vl = floor.apply(&vl, sh.params.mass());
+        }
         if ev.record
             && let Some(r) = rec.get_mut(ev.w)
         {

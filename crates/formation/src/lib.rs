@@ -46,7 +46,9 @@ pub mod swarm;
 pub mod weights;
 
 pub use certify::{Certificate, CertifyConfig, CertifyError, FollowerCertificate, certify};
-pub use vtol_follower::{Follower, FollowerError, FollowerOutput, message, virtual_leader};
+pub use vtol_follower::{
+    Follower, FollowerError, FollowerOutput, ThrustFloor, message, thrust_floor, virtual_leader,
+};
 
 pub use faults::{
     FaultConfig, FaultError, FaultEvent, FollowerStatus, ParentLoss, RotorLimits, SensorNoise, Wind,

@@ -22,7 +22,8 @@ static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 /// Figure size in pixels (PNG) or user units (SVG).
 pub const FIGURE_SIZE: (u32, u32) = (1600, 1100);
 
-pub(crate) fn register_font() -> Result<(), String> {
+/// Registers the bundled font as `sans-serif` for plotters (once; every figure calls it).
+pub fn register_font() -> Result<(), String> {
     use std::sync::OnceLock;
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {

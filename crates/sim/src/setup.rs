@@ -148,6 +148,10 @@ pub fn config_with(
         .as_ref()
         .map(FaultsSpec::config)
         .unwrap_or_default();
+    config.thrust_floor =
+        s.simulation
+            .thrust_floor
+            .floor(s.vehicle.mass_kg, g.k1 + g.k2, g.f_min_n)?;
     Ok(config)
 }
 

@@ -35,6 +35,11 @@ impl Scenario {
             self.simulation.heading,
             self.simulation.hybrid_heading.as_ref(),
         )?;
+        self.simulation.thrust_floor.floor(
+            self.vehicle.mass_kg,
+            self.gains.k1 + self.gains.k2,
+            self.gains.f_min_n,
+        )?;
         let dt = self.simulation.integrator.step_s;
         let leader = self.leader.initial_state()?;
         check_first_rotation(

@@ -26,6 +26,7 @@ pub mod check;
 pub mod faults;
 pub mod heading;
 pub mod sweep;
+pub mod thrust_floor;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -244,6 +245,13 @@ pub struct Simulation {
     /// The hybrid heading's thresholds (optional; only with `heading = "hybrid"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hybrid_heading: Option<heading::HybridHeadingSpec>,
+    /// The lower bound on the inherited thrust: `"auto"` (the default), `"off"` or
+    /// `{ lower_n, upper_n }` ([`thrust_floor`]).
+    #[serde(
+        default,
+        skip_serializing_if = "thrust_floor::ThrustFloorSpec::is_default"
+    )]
+    pub thrust_floor: thrust_floor::ThrustFloorSpec,
 }
 
 /// Integrator method and step.
