@@ -144,6 +144,8 @@ pub fn simulate(
     let mut extrema = vec![StepExtrema::default(); formation.followers()];
     let band = s.vehicle.mass_kg * (s.gains.k1 + s.gains.k2);
     let report_every = (steps / 100).max(1);
+    // The certified thrust margin at every depth, from the formation at t0.
+    let certificate = crate::certificate::certificate(s, &formation).ok();
     let started = Instant::now();
 
     // Step k goes from t_k = k·dt to t_{k+1}; its first evaluation (recorded by the
@@ -179,6 +181,10 @@ pub fn simulate(
                 band,
             );
         }
+        for (x, vl) in extrema.iter_mut().zip(formation.virtual_leaders()) {
+            let margin = s.vehicle.mass_kg * vl.feedforward.norm() - band;
+            x.min_reference_margin = x.min_reference_margin.min(margin);
+        }
         if log_now {
             record(&mut log, &formation, &snapshot, t);
         }
@@ -210,6 +216,13 @@ pub fn simulate(
         wall_time_s: wall,
     };
     let mut summary = summarise(&log, &ctx, &extrema);
+    if let Some(cert) = &certificate {
+        for c in &cert.followers {
+            if let Some(f) = summary.followers.get_mut(c.node - 1) {
+                f.certified_thrust_margin_n = Some(c.margin);
+            }
+        }
+    }
     report_faults(&formation, &mut summary);
     if let Some((vehicle, quantity, value, time_s)) = first_non_finite(&log, &summary) {
         return Err(RunError::NonFinite {

@@ -52,6 +52,15 @@ pub struct FollowerSummary {
     /// Control periods in which a rotor saturated (rotor-limit fault).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub rotor_saturated_periods: u64,
+    /// The certified margin of Assumption 1 at this follower's depth, N: the guaranteed
+    /// reference thrust minus `m(k1 + k2)` (`crate::certificate`; `None` if it could
+    /// not be computed). Positive: certified.
+    #[serde(default)]
+    pub certified_thrust_margin_n: Option<f64>,
+    /// The observed one, N: `min_t m‖a_ff‖ − m(k1 + k2)` over the integrator steps, with
+    /// `a_ff` the follower's (floored, if so configured) inherited feed-forward (33).
+    #[serde(default)]
+    pub observed_thrust_margin_n: Option<f64>,
 }
 
 fn is_zero(x: &u64) -> bool {
@@ -76,6 +85,8 @@ pub struct StepExtrema {
     pub fallback_steps: usize,
     /// Last time a thrust bound was crossed, s.
     pub last_violation: Option<f64>,
+    /// Smallest `m‖a_ff‖ − m(k1 + k2)` of the follower's reference, N.
+    pub min_reference_margin: f64,
 }
 
 impl Default for StepExtrema {
@@ -88,6 +99,7 @@ impl Default for StepExtrema {
             min_upper_margin: f64::INFINITY,
             fallback_steps: 0,
             last_violation: None,
+            min_reference_margin: f64::INFINITY,
         }
     }
 }
@@ -272,6 +284,8 @@ pub fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtrema]) -
                 last_thrust_bound_violation_s: x.last_violation,
                 orphaned_at_s: None,
                 rotor_saturated_periods: 0,
+                certified_thrust_margin_n: None,
+                observed_thrust_margin_n: Some(x.min_reference_margin).filter(|m| m.is_finite()),
             }
         })
         .collect();

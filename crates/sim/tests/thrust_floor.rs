@@ -118,3 +118,55 @@ fn sample_251_survives_with_the_floor() {
     );
     assert!(run(&blend).is_err(), "the blend without floor fails");
 }
+
+/// The summary reports each follower's certified and observed thrust margin: with the
+/// floor every follower of V-B is certified (margin at least lower − m(k1 + k2) =
+/// 4.14 N) and observes at least that; without it follower 3 (two parents, level 2) is
+/// not certified, and the certificate's warnings name it with the numbers.
+#[test]
+fn summary_reports_certified_and_observed_margins() {
+    let short = |text: &str| text.replacen("duration_s = 60.0", "duration_s = 3.0", 1);
+    let s = Scenario::from_toml_str(&short(&vb(None))).unwrap();
+    let run = vtol_sim::run(&s).unwrap_or_else(|e| panic!("{e}"));
+    for f in &run.summary.followers {
+        let c = f
+            .certified_thrust_margin_n
+            .unwrap_or_else(|| panic!("{f:?}"));
+        let o = f
+            .observed_thrust_margin_n
+            .unwrap_or_else(|| panic!("{f:?}"));
+        assert!(
+            c >= 38.86 - 34.72 - 1e-9,
+            "follower {}: certified {c}",
+            f.id
+        );
+        assert!(
+            o >= c - 1e-9,
+            "follower {}: observed {o} < certified {c}",
+            f.id
+        );
+    }
+    let json = serde_json::to_string(&run.summary).unwrap();
+    assert!(
+        json.contains("\"certified_thrust_margin_n\"")
+            && json.contains("\"observed_thrust_margin_n\"")
+    );
+
+    let off = Scenario::from_toml_str(&short(PAPER_FORMATION)).unwrap();
+    let f = setup::build(&off).unwrap();
+    let cert = vtol_sim::certificate::certificate(&off, &f).unwrap();
+    let warnings = cert.warnings();
+    assert!(!cert.certified());
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.starts_with("follower 3 (level 2)")),
+        "{warnings:?}"
+    );
+    let run = vtol_sim::run(&off).unwrap_or_else(|e| panic!("{e}"));
+    let f3 = &run.summary.followers[2];
+    assert!(
+        f3.certified_thrust_margin_n.is_some_and(|c| c <= 0.0),
+        "{f3:?}"
+    );
+}

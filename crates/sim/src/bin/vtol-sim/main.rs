@@ -331,6 +331,13 @@ fn validate(path: &Path, quiet: bool) -> Result<(), Failure> {
     // Theorem 1's gains, Lemma 4's domain and the first step, on the built formation.
     vtol_sim::setup::check_runnable(&s)
         .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    // Assumption 1 at depth: a warning, with the numbers, where it is not certified.
+    let certificate = vtol_sim::setup::build(&s)
+        .and_then(|f| vtol_sim::certificate::certificate(&s, &f))
+        .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
+    for w in certificate.warnings() {
+        eprintln!("vtol-sim: warning: {}: {w}", path.display());
+    }
     if !quiet {
         outln!(
             "{}: valid ({} followers, {} edges, {} s at {} s steps)",
