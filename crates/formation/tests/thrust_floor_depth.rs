@@ -58,7 +58,7 @@ proptest! {
         config.lambda = lambda.clone();
         let m = config.params.mass();
         let bound = m * (config.gains.k1 + config.gains.k2);
-        let floor = ThrustFloor { lower: 0.5 * (config.f_min + bound), upper: config.f_min };
+        let floor = ThrustFloor { lower: bound + 0.25 * (config.f_min - bound), upper: config.f_min };
         config.thrust_floor = Some(floor);
         let gamma = gamma_weights(&lambda_weights(&graph, &lambda).unwrap());
         let cfg = CertifyConfig {

@@ -1,7 +1,7 @@
 //! The thrust bound at depth: layered DAGs of depth 2…10 (width 2 and 3, random λ,
 //! initial errors up to 40 m and 90°, RK4 at 1 ms, 180 s), each flown without and with the
 //! inherited-thrust floor (`vtol_follower::thrust_floor`, the scenario default `auto`:
-//! lower = (f_min + m(k1 + k2))/2, upper = f_min), both with the hybrid heading.
+//! lower = m(k1 + k2) + (f_min − m(k1 + k2))/4, upper = f_min), both with the hybrid heading.
 //!
 //! Per run: the certified thrust margin (`vtol_formation::certify` with θ_E = 90°, then
 //! `Certificate::with_thrust_floor` for the floored run), the observed one
@@ -90,7 +90,7 @@ fn run(depth: usize, width: usize, seed: u64, floor: bool, seconds: f64) -> Row 
     config.lambda = lambda.clone();
     let m = config.params.mass();
     let bound = m * (config.gains.k1 + config.gains.k2);
-    let lower = 0.5 * (config.f_min + bound);
+    let lower = bound + 0.25 * (config.f_min - bound);
     if floor {
         config.thrust_floor = Some(ThrustFloor {
             lower,

@@ -32,10 +32,10 @@ fn keys_parse_and_bad_floors_name_the_field() {
         s.simulation.thrust_floor,
         ThrustFloorSpec::Named(FloorName::Auto)
     );
-    // auto: upper = f_min = 43 N, lower = (43 + 4.34·8)/2 = 38.86 N.
+    // auto: upper = f_min = 43 N, lower = 34.72 + (43 − 34.72)/4 = 36.79 N.
     let cfg = setup::config_with(&s, setup::follower_states(&s).unwrap()).unwrap();
     let fl = cfg.thrust_floor.unwrap_or_else(|| panic!("auto is on"));
-    assert!((fl.upper - 43.0).abs() < 1e-12 && (fl.lower - 38.86).abs() < 1e-12);
+    assert!((fl.upper - 43.0).abs() < 1e-12 && (fl.lower - 36.79).abs() < 1e-12);
     let off = Scenario::from_toml_str(PAPER_FORMATION).unwrap();
     assert_eq!(
         off.simulation.thrust_floor,
@@ -104,8 +104,8 @@ fn sample_251_survives_with_the_floor() {
     };
     let (peak, min_ff) = run(&vb(None)).unwrap_or_else(|e| panic!("{e}"));
     assert!(peak <= 500.0, "peak |τ| {peak} N·m");
-    // The floor's lower bound 38.86 N, to round-off.
-    assert!(min_ff >= 38.86 - 1e-9, "inherited thrust {min_ff} N");
+    // The floor's lower bound 36.79 N, to round-off.
+    assert!(min_ff >= 36.79 - 1e-9, "inherited thrust {min_ff} N");
     let (peak_off, min_off) = run(PAPER_FORMATION).unwrap_or_else(|e| panic!("{e}"));
     assert!(
         peak_off > 1000.0 && min_off < 34.72,
@@ -121,7 +121,7 @@ fn sample_251_survives_with_the_floor() {
 
 /// The summary reports each follower's certified and observed thrust margin: with the
 /// floor every follower of V-B is certified (margin at least lower − m(k1 + k2) =
-/// 4.14 N) and observes at least that; without it follower 3 (two parents, level 2) is
+/// 2.07 N) and observes at least that; without it follower 3 (two parents, level 2) is
 /// not certified, and the certificate's warnings name it with the numbers.
 #[test]
 fn summary_reports_certified_and_observed_margins() {
@@ -136,7 +136,7 @@ fn summary_reports_certified_and_observed_margins() {
             .observed_thrust_margin_n
             .unwrap_or_else(|| panic!("{f:?}"));
         assert!(
-            c >= 38.86 - 34.72 - 1e-9,
+            c >= 36.79 - 34.72 - 1e-9,
             "follower {}: certified {c}",
             f.id
         );

@@ -4,7 +4,8 @@
 //!
 //! ```toml
 //! [simulation]
-//! thrust_floor = "auto"    # the default: lower = (f_min + m(k1 + k2))/2, upper = f_min
+//! thrust_floor = "auto"    # the default: lower = m(k1 + k2) + (f_min − m(k1 + k2))/4,
+//!                          # upper = f_min
 //! # thrust_floor = "off"   # (33) as printed (the paper's runs)
 //! # thrust_floor = { lower_n = 38.0, upper_n = 43.0 }
 //! ```
@@ -37,7 +38,10 @@ pub enum ThrustFloorSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FloorName {
-    /// `lower = (f_min + m(k1 + k2))/2`, `upper = f_min`.
+    /// `lower = m(k1 + k2) + (f_min − m(k1 + k2))/4`, `upper = f_min`: the floor acts only
+    /// where Assumption 1 fails (`f_min < f_0`), and its ramp is three quarters of the
+    /// slack `f_min − m(k1 + k2)` wide (the ramp's curvature `ψ''` enters `ä_ff` as
+    /// `ψ'' ṡ²`: a wider ramp, smaller torque spikes), keeping `‖F‖ ≥ (f_min − m(k1 + k2))/(4m)`.
     #[default]
     Auto,
     /// No floor.
@@ -62,7 +66,7 @@ impl ThrustFloorSpec {
         let bound = mass_kg * k_sum;
         let (lower, upper) = match *self {
             Self::Named(FloorName::Off) => return Ok(None),
-            Self::Named(FloorName::Auto) => (0.5 * (f_min_n + bound), f_min_n),
+            Self::Named(FloorName::Auto) => (bound + 0.25 * (f_min_n - bound), f_min_n),
             Self::Explicit { lower_n, upper_n } => (lower_n, upper_n),
         };
         let explicit = matches!(self, Self::Explicit { .. });
