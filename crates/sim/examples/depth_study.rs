@@ -10,7 +10,8 @@
 //! Prints a Markdown table and writes `docs/figures/depth_study.{png,svg}` (or the folder
 //! given).
 //!
-//! `cargo run --release -p vtol-sim --example depth_study -- [out_dir] [seconds] [seed]`
+//! `cargo run --release -p vtol-sim --example depth_study -- [out_dir] [seconds] [seed] [depths] [widths]`
+//! (`depths`, `widths`: comma-separated lists, default `2,3,…,10` and `2,3`)
 
 use std::path::{Path, PathBuf};
 
@@ -306,16 +307,36 @@ fn main() -> Result<(), String> {
     let out = PathBuf::from(args.get(1).map_or("docs/figures", String::as_str));
     let seconds: f64 = args.get(2).map_or(Ok(180.0), |s| s.parse()).map_err(err)?;
     let seed: u64 = args.get(3).map_or(Ok(1), |s| s.parse()).map_err(err)?;
-    let jobs: Vec<(usize, usize, bool)> = (2..=10)
-        .flat_map(|d| {
-            [2, 3]
-                .into_iter()
-                .flat_map(move |w| [false, true].map(|fl| (d, w, fl)))
+    let depths: Vec<usize> = match args.get(4) {
+        Some(list) => list
+            .split(',')
+            .map(|d| d.parse().map_err(err))
+            .collect::<Result<_, _>>()?,
+        None => (2..=10).collect(),
+    };
+    let widths: Vec<usize> = match args.get(5) {
+        Some(list) => list
+            .split(',')
+            .map(|w| w.parse().map_err(err))
+            .collect::<Result<_, _>>()?,
+        None => vec![2, 3],
+    };
+    let jobs: Vec<(usize, usize, bool)> = depths
+        .iter()
+        .flat_map(|&d| {
+            widths
+                .iter()
+                .flat_map(move |&w| [false, true].map(|fl| (d, w, fl)))
         })
         .collect();
     let rows: Vec<Row> = jobs
         .par_iter()
-        .map(|&(d, w, fl)| run(d, w, seed, fl, seconds))
+        .map(|&(d, w, fl)| {
+            let r = run(d, w, seed, fl, seconds);
+            // Each run as it finishes (stderr): a long study shows its progress.
+            eprintln!("{r:?}");
+            r
+        })
         .collect();
     println!(
         "| depth | width | floor | certified margin (N) | observed margin (N) | converged at (s) |"
