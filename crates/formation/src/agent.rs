@@ -2,7 +2,7 @@
 //! writes (its edges, its last message), and the rarely touched fault machinery.
 
 use nalgebra::RealField;
-use vtol_control::TrackingReference;
+use vtol_control::{HeadingState, TrackingReference};
 use vtol_dynamics::{Inputs, QuadMixer, VehicleParams, VehicleState};
 
 use crate::compensation::{Compensation, IntegralState};
@@ -10,6 +10,7 @@ use crate::faults::{FollowerStatus, NoiseSample, SensorNoise};
 use crate::link::{DelayLine, Posted};
 use crate::message::Message;
 use crate::virtual_leader::{KinematicsMode, ParentTerms, Published};
+use vtol_follower::ThrustFloor;
 
 /// The immutable part of an evaluation, shared by all followers (and threads).
 pub(crate) struct Shared<T: RealField + Copy, L> {
@@ -28,6 +29,8 @@ pub(crate) struct Shared<T: RealField + Copy, L> {
     pub(crate) state_in_place: bool,
     /// How every follower compensates external forces (`crate::compensation`).
     pub(crate) compensation: Compensation<T>,
+    /// The lower bound on the inherited feed-forward, if any (`vtol_follower::thrust_floor`).
+    pub(crate) thrust_floor: Option<ThrustFloor<T>>,
 }
 
 /// The graph's edges in compressed rows by agent slot: agent `a`'s edges are
@@ -70,6 +73,10 @@ pub(crate) struct Agent<T: RealField + Copy> {
     /// level), kept out of line so that a level of agents (what every evaluation walks)
     /// stays dense.
     pub(crate) cold: Box<Cold<T>>,
+    /// The hybrid heading's logic state for this control period, chosen at the recording
+    /// evaluation ([`vtol_control::TrackingLaw::select_heading`]) and held at every stage
+    /// (the primary, unchanged, for a law without a hybrid heading).
+    pub(crate) heading: HeadingState,
 }
 
 /// The rarely touched part of an [`Agent`].

@@ -2,7 +2,7 @@
 //! edge table with `λ` (28) and `γ` (30), and every buffer sized once.
 
 use nalgebra::{RealField, Vector3};
-use vtol_control::{Gains, LawOutput, TrackingLaw};
+use vtol_control::{Gains, HeadingState, LawOutput, TrackingLaw};
 use vtol_dynamics::{Inputs, LeaderInputs, MultiStepper, VehicleParams};
 use vtol_so3::{all_finite, to_f64};
 
@@ -47,6 +47,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             leader_trajectory,
             drag,
             compensation,
+            thrust_floor,
         } = config;
         let schedule = LeaderSource::new(schedule, leader_trajectory, params);
         let leader = schedule.state(t0)?.unwrap_or(leader);
@@ -72,6 +73,15 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
         }
         if !leader.is_finite() {
             return Err(invalid("leader", "state must be finite", f64::NAN));
+        }
+        if let Some(fl) = &thrust_floor
+            && !fl.is_valid()
+        {
+            return Err(invalid(
+                "thrust_floor",
+                "needs finite 0 <= lower < upper (value: lower)",
+                to_f64(fl.lower),
+            ));
         }
         if let Some(k) = followers.iter().position(|s| !s.is_finite()) {
             return Err(invalid(
@@ -256,6 +266,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     delay: DelayLine::new(delay, blank),
                     integral: IntegralState::default(),
                 }),
+                heading: HeadingState::PRIMARY,
             });
         }
         let blank_record = Record {
@@ -268,6 +279,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
             },
             vl: blank_vl,
             held: false,
+            heading: HeadingState::PRIMARY,
         };
         // A publisher's offset goes with its stage messages (its children read it there).
         let staged = slot_node
@@ -300,6 +312,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     && losses.is_empty()
                     && !schedule.is_flat(),
                 compensation,
+                thrust_floor,
             },
             schedule,
             link,

@@ -13,6 +13,7 @@ use crate::faults::FaultConfig;
 use crate::graph::Graph;
 use crate::virtual_leader::KinematicsMode;
 use crate::weights::LambdaConfig;
+use vtol_follower::ThrustFloor;
 
 /// When the followers' control law is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
@@ -72,6 +73,9 @@ pub struct FormationConfig<T: RealField + Copy> {
     /// How every follower compensates external forces (default: not at all; see
     /// `crate::compensation`).
     pub compensation: Compensation<T>,
+    /// A lower bound on the feed-forward each follower inherits from its parents
+    /// (`vtol_follower::thrust_floor`; default `None`: (33) as printed).
+    pub thrust_floor: Option<ThrustFloor<T>>,
 }
 
 impl<T: RealField + Copy> FormationConfig<T> {
@@ -133,6 +137,7 @@ impl<T: RealField + Copy> FormationConfig<T> {
             leader_trajectory: None,
             drag: None,
             compensation: Compensation::default(),
+            thrust_floor: None,
         }
     }
 }

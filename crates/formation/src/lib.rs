@@ -71,6 +71,9 @@ pub mod weights;
 pub use certify::{Certificate, CertifyConfig, CertifyError, FollowerCertificate, certify};
 pub use compensation::Compensation;
 pub use vtol_follower::{Follower, FollowerError, FollowerOutput, message, virtual_leader};
+pub use vtol_follower::{
+    Follower, FollowerError, FollowerOutput, ThrustFloor, message, thrust_floor, virtual_leader,
+};
 
 pub use faults::{
     FaultConfig, FaultError, FaultEvent, FollowerStatus, ParentLoss, RotorLimits, SensorNoise, Wind,

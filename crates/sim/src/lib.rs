@@ -18,6 +18,7 @@
 pub mod animate;
 mod atomic;
 pub mod bounded;
+pub mod certificate;
 pub mod error;
 pub mod log;
 pub mod log_match;

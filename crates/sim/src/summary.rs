@@ -70,6 +70,15 @@ pub struct FollowerSummary {
     /// RMS attitude error over the second half, degrees.
     #[serde(default)]
     pub rms_attitude_error_second_half_deg: f64,
+    /// The certified margin of Assumption 1 at this follower's depth, N: the guaranteed
+    /// reference thrust minus `m(k1 + k2)` (`crate::certificate`; `None` if it could
+    /// not be computed). Positive: certified.
+    #[serde(default)]
+    pub certified_thrust_margin_n: Option<f64>,
+    /// The observed one, N: `min_t m‖a_ff‖ − m(k1 + k2)` over the integrator steps, with
+    /// `a_ff` the follower's (floored, if so configured) inherited feed-forward (33).
+    #[serde(default)]
+    pub observed_thrust_margin_n: Option<f64>,
 }
 
 fn is_zero(x: &u64) -> bool {
@@ -94,6 +103,8 @@ pub(crate) struct StepExtrema {
     pub fallback_steps: usize,
     /// Last time a thrust bound was crossed, s.
     pub last_violation: Option<f64>,
+    /// Smallest `m‖a_ff‖ − m(k1 + k2)` of the follower's reference, N.
+    pub min_reference_margin: f64,
 }
 
 impl Default for StepExtrema {
@@ -106,6 +117,7 @@ impl Default for StepExtrema {
             min_upper_margin: f64::INFINITY,
             fallback_steps: 0,
             last_violation: None,
+            min_reference_margin: f64::INFINITY,
         }
     }
 }
@@ -297,6 +309,8 @@ pub(crate) fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtr
                 max_position_error_second_half_m: m.max_position_error_second_half_m,
                 rms_attitude_error_deg: m.rms_attitude_error_deg,
                 rms_attitude_error_second_half_deg: m.rms_attitude_error_second_half_deg,
+                certified_thrust_margin_n: None,
+                observed_thrust_margin_n: Some(x.min_reference_margin).filter(|m| m.is_finite()),
             }
         })
         .collect();

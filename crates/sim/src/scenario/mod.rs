@@ -24,8 +24,10 @@
 
 pub mod check;
 pub mod faults;
+pub mod heading;
 pub mod sweep;
 pub mod trajectory;
+pub mod thrust_floor;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -253,6 +255,20 @@ pub struct Simulation {
     pub kinematics: KinematicsMode,
     /// Log rate, Hz; its period must be a whole number of integrator steps.
     pub log_rate_hz: f64,
+    /// The heading near the Remark 4 singularity: `hybrid` (the default) or `blend`
+    /// ([`heading`]).
+    #[serde(default, skip_serializing_if = "heading::HeadingKey::is_default")]
+    pub heading: heading::HeadingKey,
+    /// The hybrid heading's thresholds (optional; only with `heading = "hybrid"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hybrid_heading: Option<heading::HybridHeadingSpec>,
+    /// The lower bound on the inherited thrust: `"auto"` (the default), `"off"` or
+    /// `{ lower_n, upper_n }` ([`thrust_floor`]).
+    #[serde(
+        default,
+        skip_serializing_if = "thrust_floor::ThrustFloorSpec::is_default"
+    )]
+    pub thrust_floor: thrust_floor::ThrustFloorSpec,
 }
 
 /// Integrator method and step.
