@@ -70,7 +70,6 @@ pub mod weights;
 
 pub use certify::{Certificate, CertifyConfig, CertifyError, FollowerCertificate, certify};
 pub use compensation::Compensation;
-pub use vtol_follower::{Follower, FollowerError, FollowerOutput, message, virtual_leader};
 pub use vtol_follower::{
     Follower, FollowerError, FollowerOutput, ThrustFloor, message, thrust_floor, virtual_leader,
 };

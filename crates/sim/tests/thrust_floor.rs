@@ -33,8 +33,13 @@ fn keys_parse_and_bad_floors_name_the_field() {
         ThrustFloorSpec::Named(FloorName::Auto)
     );
     // auto: upper = f_min = 43 N, lower = 34.72 + (43 − 34.72)/4 = 36.79 N.
-    let cfg = setup::config_with(&s, setup::follower_states(&s).unwrap()).unwrap();
-    let fl = cfg.thrust_floor.unwrap_or_else(|| panic!("auto is on"));
+    let g = &s.gains;
+    let fl = s
+        .simulation
+        .thrust_floor
+        .floor(s.vehicle.mass_kg, g.k1 + g.k2, g.f_min_n)
+        .unwrap()
+        .unwrap_or_else(|| panic!("auto is on"));
     assert!((fl.upper - 43.0).abs() < 1e-12 && (fl.lower - 36.79).abs() < 1e-12);
     let off = Scenario::from_toml_str(PAPER_FORMATION).unwrap();
     assert_eq!(

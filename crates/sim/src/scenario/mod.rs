@@ -26,8 +26,8 @@ pub mod check;
 pub mod faults;
 pub mod heading;
 pub mod sweep;
-pub mod trajectory;
 pub mod thrust_floor;
+pub mod trajectory;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
