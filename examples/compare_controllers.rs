@@ -32,7 +32,9 @@
 use std::convert::Infallible;
 
 use nalgebra::{Rotation3, Vector3};
-use vtol_control::{Controller, Gains, LeeController, LeeGains, TrackingLaw, TrackingReference};
+use vtol_control::{
+    Controller, Gains, LeeController, LeeFeedback, LeeGains, TrackingLaw, TrackingReference,
+};
 use vtol_dynamics::{
     InputSchedule, LeaderInputs, Method, SinusoidalTorque, VehicleParams, VehicleState, step,
 };
@@ -178,6 +180,7 @@ fn main() {
     // Equal small-signal bandwidth (see the module docs).
     let lee_gains = LeeGains::uniform(m * g.k1, m * g.k2, g.alpha1 / 4.0, g.alpha2);
     let lee = LeeController::new(params, lee_gains).expect("positive gains");
+    let lee_sat = lee.with_feedback(LeeFeedback::Saturated);
     let f_max = 2.0 * m * params.gravity();
     let pi = core::f64::consts::PI;
     let e = |a: f64, b: f64, c: f64| vtol_so3::from_euler(a, b, c);
@@ -250,11 +253,13 @@ fn main() {
         let name = format!("V-A follower {}", i + 1);
         print(&name, "peng2018", fly(&peng_set, &sc, *s0, t_end));
         print(&name, "lee2010", fly(&lee, &sc, *s0, t_end));
+        print(&name, "lee2010-sat", fly(&lee_sat, &sc, *s0, t_end));
     }
     for (i, (d, s0)) in vb.iter().enumerate() {
         let sc = FlyingLeader::new(params, t_end, Vector3::from(*d));
         let name = format!("V-B follower {}", i + 1);
         print(&name, "peng2018", fly(&peng, &sc, *s0, t_end));
         print(&name, "lee2010", fly(&lee, &sc, *s0, t_end));
+        print(&name, "lee2010-sat", fly(&lee_sat, &sc, *s0, t_end));
     }
 }

@@ -51,7 +51,7 @@ pub use heading::{HeadingMode, HeadingReference, HeadingState, HybridHeading};
 pub use intermediate::{HEADING_FALLBACK_THRESHOLD, IntermediateAttitude};
 pub use jet::{Jet3, Normalized, ScalarJet};
 pub use law::TrackingLaw;
-pub use lee::{LeeController, LeeDiagnostics, LeeGains, LeeOutput};
+pub use lee::{LeeController, LeeDiagnostics, LeeFeedback, LeeGains, LeeOutput};
 pub use reference::{SET_POINT_TILT_TOLERANCE, TrackingReference};
 pub use trajectory::{Trajectory, TrajectoryError};
 

@@ -6,7 +6,6 @@ mod lee_common;
 use lee_common::*;
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use vtol_control::LeeOutput;
 use vtol_dynamics::VehicleState;
 
 /// Step of the differences; Richardson extrapolation of h and 2h, `(4 D_h − D_2h)/3`,
@@ -17,39 +16,6 @@ use vtol_dynamics::VehicleState;
 /// (`Ω̇_d` errors 1.4e-3 on the helix, 2.2 upside down).
 const H: f64 = 2.5e-5;
 const TOL: f64 = 1e-6;
-
-/// Worst relative errors of `(Ω_d, Ω̇_d, ḟ, f̈)` over the 5-sample windows of `outs`.
-fn fd_errors(outs: &[LeeOutput<f64>]) -> [f64; 4] {
-    let mut worst = [0.0f64; 4];
-    for w in outs.windows(5) {
-        let d: Vec<_> = w.iter().map(|o| o.diagnostics).collect();
-        let rich = |f: &dyn Fn(usize, usize, f64) -> Vector3<f64>| {
-            (f(1, 3, 1.0) * 4.0 - f(0, 4, 2.0)) / 3.0
-        };
-        let rot = |a: usize, b: usize, k: f64| {
-            vtol_so3::log(&(d[a].desired_attitude.transpose() * d[b].desired_attitude))
-                / (2.0 * k * H)
-        };
-        let rate = |a: usize, b: usize, k: f64| (d[b].omega_d - d[a].omega_d) / (2.0 * k * H);
-        let scalar = |g: &dyn Fn(&LeeOutput<f64>) -> f64| {
-            let c = |a: usize, b: usize, k: f64| (g(&w[b]) - g(&w[a])) / (2.0 * k * H);
-            (c(1, 3, 1.0) * 4.0 - c(0, 4, 2.0)) / 3.0
-        };
-        let mid = &w[2];
-        let rel_v = |fd: Vector3<f64>, an: Vector3<f64>| (fd - an).norm() / (1.0 + an.norm());
-        let rel_s = |fd: f64, an: f64| (fd - an).abs() / (1.0 + an.abs());
-        let e = [
-            rel_v(rich(&rot), mid.diagnostics.omega_d),
-            rel_v(rich(&rate), mid.diagnostics.omega_d_dot),
-            rel_s(scalar(&|o| o.inputs.thrust), mid.thrust_dot),
-            rel_s(scalar(&|o| o.thrust_dot), mid.thrust_ddot),
-        ];
-        for (w, e) in worst.iter_mut().zip(e) {
-            *w = w.max(e);
-        }
-    }
-    worst
-}
 
 fn check(
     s0: VehicleState<f64>,
@@ -66,7 +32,7 @@ fn check(
         |_, _, o| outs.push(*o),
     )
     .unwrap();
-    fd_errors(&outs)
+    fd_errors(&outs, H)
 }
 
 proptest! {

@@ -6,9 +6,9 @@ use vtol_dynamics::{Inputs, VehicleParams, VehicleState, all_finite_parts};
 
 use crate::controller::LawOutput;
 use crate::error::ControlError;
-use crate::jet::Jet3;
 use crate::law::TrackingLaw;
 use crate::lee::desired::DesiredAttitude;
+use crate::lee::feedback::{Errors, LeeFeedback, ThrustVector};
 use crate::lee::gains::LeeGains;
 use crate::reference::TrackingReference;
 
@@ -20,7 +20,8 @@ pub struct LeeDiagnostics<T: RealField + Copy> {
     pub position_error: Vector3<T>,
     /// `e_v = v − v_d`, m/s.
     pub velocity_error: Vector3<T>,
-    /// The commanded thrust vector `X = −A = kx e_x + kv e_v + m a_ff`, N (`b3d = X/‖X‖`).
+    /// The commanded thrust vector `X = −A = kx e_x + kv e_v + m a_ff` (with `σ(e_x)`,
+    /// `σ(e_v)` for [`LeeFeedback::Saturated`]), N (`b3d = X/‖X‖`).
     pub thrust_vector: Vector3<T>,
     /// `R_d = [b2d × b3d, b2d, b3d]`.
     pub desired_attitude: Rotation3<T>,
@@ -67,6 +68,7 @@ impl<T: RealField + Copy> LeeOutput<T> {
 pub struct LeeController<T: RealField + Copy> {
     params: VehicleParams<T>,
     gains: LeeGains<T>,
+    feedback: LeeFeedback,
 }
 
 impl<T: RealField + Copy> LeeController<T> {
@@ -74,7 +76,23 @@ impl<T: RealField + Copy> LeeController<T> {
     /// ([`ControlError::LeeInvalidGain`]).
     pub fn new(params: VehicleParams<T>, gains: LeeGains<T>) -> Result<Self, ControlError> {
         gains.validate()?;
-        Ok(Self { params, gains })
+        Ok(Self {
+            params,
+            gains,
+            feedback: LeeFeedback::Linear,
+        })
+    }
+
+    /// The same law with the position/velocity feedback `feedback` ([`LeeFeedback`];
+    /// [`LeeFeedback::Linear`], Lee's eq. (15), unless set).
+    #[must_use]
+    pub fn with_feedback(self, feedback: LeeFeedback) -> Self {
+        Self { feedback, ..self }
+    }
+
+    /// The position/velocity feedback.
+    pub fn feedback(&self) -> LeeFeedback {
+        self.feedback
     }
 
     /// The vehicle parameters.
@@ -142,21 +160,28 @@ impl<T: RealField + Copy> LeeController<T> {
         let a_ff = reference.feedforward_jet();
         let b3 = r.column(2).into_owned();
 
-        // Errors and the thrust vector X = −A = kx e_x + kv e_v + m a_ff (ẍ_d = g e3 − a_ff).
+        // Errors and the thrust vector X = −A (ẍ_d = g e3 − a_ff), f = −A · R e3, and the
+        // rates along the dynamics: ė_v = a_ff − (f/m) R e3, (R e3)˙ = R (Ω × e3).
         let e_x = state.position - reference.position;
         let e_v = state.velocity - reference.velocity;
-        let x = e_x * kx + e_v * kv + a_ff.value * m;
-        // f = −A · R e3.
-        let thrust = x.dot(&b3);
-        // Along the dynamics: ė_v = a_ff − (f/m) R e3, (R e3)˙ = R (Ω × e3).
-        let e_v_dot = a_ff.value - b3 * (thrust * inv_m);
         let b3_dot = r.column(0) * omega.y - r.column(1) * omega.x;
-        let x_dot = e_v * kx + e_v_dot * kv + a_ff.dot * m;
-        let thrust_dot = x_dot.dot(&b3) + x.dot(&b3_dot);
-        let e_v_ddot = a_ff.dot - b3 * (thrust_dot * inv_m) - b3_dot * (thrust * inv_m);
-        let x_ddot = e_v_dot * kx + e_v_ddot * kv + a_ff.ddot * m;
+        let errors = Errors {
+            e_x,
+            e_v,
+            a_ff: &a_ff,
+            b3,
+            b3_dot,
+            mass: m,
+            inv_mass: inv_m,
+        };
+        let tv = match self.feedback {
+            LeeFeedback::Linear => ThrustVector::linear(kx, kv, &errors),
+            LeeFeedback::Saturated => ThrustVector::saturated(kx, kv, &errors),
+        };
+        let (x, x_dot, x_ddot) = (tv.x.value, tv.x.dot, tv.x.ddot);
+        let (thrust, thrust_dot) = (tv.thrust, tv.thrust_dot);
 
-        let desired = DesiredAttitude::new(&Jet3::new(x, x_dot, x_ddot), &reference.heading_jet())?;
+        let desired = DesiredAttitude::new(&tv.x, &reference.heading_jet())?;
         let rd = desired.rotation.matrix();
 
         // E = R_dᵀR, e_R = ½ (E − Eᵀ)^∨, Ψ = ½ tr(I − E), e_Ω = Ω − Eᵀ Ω_d.

@@ -52,6 +52,38 @@
 //! The attitude part holds for any reference; `tests/lee_lyapunov.rs` checks `V̇ ≤ −zᵀWz`
 //! along flown trajectories and convergence from random initial conditions in the region.
 //!
+//! # Saturated feedback ([`LeeFeedback::Saturated`])
+//! Lee's `X` grows linearly with `e_x`: from the paper's Section V initial errors (~100 m)
+//! it asks for kilonewtons and negative thrust. The variant
+//! `X = kx σ(e_x) + kv σ(e_v) + m a_ff`, with the paper's `σ(x) = x/√(1 + xᵀx)` of (11),
+//! keeps everything else (`R_d`, `M`, the attitude argument above) and:
+//! - has the same linearisation (`σ(x) = x + O(‖x‖³)`), so the small-signal gains and
+//!   bandwidths are those of the linear law;
+//! - is bounded: `‖σ(x)‖ < 1`, so `‖X‖ < kx + kv + m‖a_ff‖` and `f = X·Re3` too, for any
+//!   error;
+//! - never loses its thrust direction when `kx + kv < m inf‖a_ff‖` (the paper's condition
+//!   of Theorem 1 on `k1 + k2`, scaled by `m`): `‖X‖ > m‖a_ff‖ − kx − kv > 0`, so `b3d`,
+//!   `Ω_d`, `Ω̇_d` stay bounded for every error (the linear law's `X` vanishes somewhere on
+//!   every large enough error);
+//! - translational Lyapunov function, the paper's `V_p` (14) scaled by `m`:
+//!   `V_x = kx (√(1 + e_xᵀe_x) − 1) + ½ m e_vᵀe_v`. With `m ė_v = m a_ff − f Re3
+//!   = −kx σ(e_x) − kv σ(e_v) + Δ`, `Δ = X − (X·Re3) Re3`,
+//!   `V̇_x = kx σ(e_x)·e_v + e_v·(−kx σ(e_x) − kv σ(e_v) + Δ) = −kv e_v·σ(e_v) + e_v·Δ`.
+//!   `‖Δ‖ = ‖X‖ sin∠(Re3, b3d) ≤ ‖X‖ s(Ψ)` with `s(Ψ) = √(Ψ(2 − Ψ))` (the sine of the
+//!   rotation angle of `R_dᵀR`) for `Ψ ≤ 1`, `1` otherwise.
+//!   So `V̇_x ≤ −kv e_v·σ(e_v) + ‖e_v‖ X̄ s(Ψ)`, `X̄ = kx + kv + m sup‖a_ff‖` a constant
+//!   (the linear law's `‖X‖` grows with `e_x`, which is why Lee needs bounds on `e_x(0)`).
+//!   With `‖e_v‖ ≤ √(2V_x/m)`: `d√V_x/dt ≤ X̄ s(Ψ(t))/√(2m)`. In the attraction region
+//!   above, `Ψ → 0` exponentially, so `s(Ψ(t))` is integrable and `√V_x` stays bounded by
+//!   `√V_x(0) + X̄ ∫ s/√(2m)`: `e_x`, `e_v` are bounded for every initial position error.
+//!   Then `∫ kv e_v·σ(e_v) < ∞` with `ë_v` bounded gives `e_v → 0` (Barbalat), and
+//!   `ė_v → 0` with `Δ → 0` gives `σ(e_x) → 0`: `(e_x, e_v) → 0` from every initial
+//!   condition in the attitude attraction region, with no bound on `e_x(0)`.
+//!
+//! `tests/lee_saturated.rs` checks `V̇_x = −kv e_v·σ(e_v) + e_v·Δ` and the bound with `s(Ψ)`
+//! (property test), the bounds on `‖X‖`, the match with the linear law at small errors,
+//! the rates against finite differences, and convergence from 150 m position errors.
+//!
 //! # Domain of the law
 //! `f`, `M` are defined whenever `X ≠ 0` and `b1d ∦ b3d`
 //! ([`ControlError::LeeVanishingThrustVector`], [`ControlError::LeeHeadingSingular`]
@@ -64,10 +96,12 @@
 
 mod controller;
 pub mod desired;
+mod feedback;
 mod gains;
 mod lyapunov;
 
 pub use controller::{LeeController, LeeDiagnostics, LeeOutput};
 pub use desired::DesiredAttitude;
+pub use feedback::LeeFeedback;
 pub use gains::LeeGains;
 pub use lyapunov::{AttitudeBounds, attitude_lyapunov, in_attraction_region};

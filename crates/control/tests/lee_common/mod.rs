@@ -146,3 +146,37 @@ impl Rng {
         }
     }
 }
+
+/// Worst relative errors of `(Ω_d, Ω̇_d, ḟ, f̈)` over the 5-sample windows of `outs`
+/// (samples `h` apart): central differences with Richardson extrapolation of `h`, `2h`.
+pub fn fd_errors(outs: &[LeeOutput<f64>], h: f64) -> [f64; 4] {
+    let mut worst = [0.0f64; 4];
+    for w in outs.windows(5) {
+        let d: Vec<_> = w.iter().map(|o| o.diagnostics).collect();
+        let rich = |f: &dyn Fn(usize, usize, f64) -> Vector3<f64>| {
+            (f(1, 3, 1.0) * 4.0 - f(0, 4, 2.0)) / 3.0
+        };
+        let rot = |a: usize, b: usize, k: f64| {
+            vtol_so3::log(&(d[a].desired_attitude.transpose() * d[b].desired_attitude))
+                / (2.0 * k * h)
+        };
+        let rate = |a: usize, b: usize, k: f64| (d[b].omega_d - d[a].omega_d) / (2.0 * k * h);
+        let scalar = |g: &dyn Fn(&LeeOutput<f64>) -> f64| {
+            let c = |a: usize, b: usize, k: f64| (g(&w[b]) - g(&w[a])) / (2.0 * k * h);
+            (c(1, 3, 1.0) * 4.0 - c(0, 4, 2.0)) / 3.0
+        };
+        let mid = &w[2];
+        let rel_v = |fd: Vector3<f64>, an: Vector3<f64>| (fd - an).norm() / (1.0 + an.norm());
+        let rel_s = |fd: f64, an: f64| (fd - an).abs() / (1.0 + an.abs());
+        let e = [
+            rel_v(rich(&rot), mid.diagnostics.omega_d),
+            rel_v(rich(&rate), mid.diagnostics.omega_d_dot),
+            rel_s(scalar(&|o| o.inputs.thrust), mid.thrust_dot),
+            rel_s(scalar(&|o| o.thrust_dot), mid.thrust_ddot),
+        ];
+        for (w, e) in worst.iter_mut().zip(e) {
+            *w = w.max(e);
+        }
+    }
+    worst
+}
