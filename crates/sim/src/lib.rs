@@ -17,6 +17,7 @@
 
 pub mod animate;
 pub mod atomic;
+pub mod curves;
 pub mod error;
 pub mod log;
 pub mod output;
