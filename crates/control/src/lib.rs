@@ -27,6 +27,7 @@ extern crate std;
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+mod any_law;
 mod controller;
 pub mod design;
 pub mod disturbance;
@@ -43,6 +44,7 @@ mod reference;
 mod rotor;
 pub mod trajectory;
 
+pub use any_law::{AnyLaw, AnyOutput};
 pub use controller::{ControlOutput, Controller, Diagnostics, LawOutput};
 pub use error::ControlError;
 pub use flat::FlatOutputs;
