@@ -25,6 +25,17 @@ pub(crate) struct Shared<T: RealField + Copy, L> {
     /// then the sender's stage state, which children read in place from the integrator's
     /// states (`Message::state` is not written).
     pub(crate) state_in_place: bool,
+    /// Per-follower laws by node ([`crate::Formation::with_follower_laws`]); empty: every
+    /// follower flies `law`.
+    pub(crate) laws: Vec<L>,
+}
+
+impl<T: RealField + Copy, L> Shared<T, L> {
+    /// The law node `node` flies.
+    #[inline(always)]
+    pub(crate) fn law_of(&self, node: usize) -> &L {
+        self.laws.get(node).unwrap_or(&self.law)
+    }
 }
 
 /// The graph's edges in compressed rows by agent slot: agent `a`'s edges are

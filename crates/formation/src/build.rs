@@ -27,6 +27,17 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
         make_law: impl FnOnce(VehicleParams<T>, Gains<T>, T) -> Result<L, FormationError>,
         link: Option<Box<dyn Link<T> + Send>>,
     ) -> Result<Self, FormationError> {
+        Self::build_with_laws(config, make_law, Vec::new(), link)
+    }
+
+    /// As [`Formation::build`], with follower `i` flying `laws[i]` (by node; empty: every
+    /// follower flies the law of `make_law`).
+    pub(crate) fn build_with_laws(
+        config: FormationConfig<T>,
+        make_law: impl FnOnce(VehicleParams<T>, Gains<T>, T) -> Result<L, FormationError>,
+        laws: Vec<L>,
+        link: Option<Box<dyn Link<T> + Send>>,
+    ) -> Result<Self, FormationError> {
         let FormationConfig {
             params,
             gains,
@@ -271,6 +282,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     && delay == 0
                     && faults.sensor_noise.is_none()
                     && losses.is_empty(),
+                laws,
             },
             schedule,
             link,

@@ -70,7 +70,7 @@ impl<T: RealField + Copy> Agent<T> {
         };
         let reference = self.reference(rec, fleet, parents, ev)?;
         let law = sh
-            .law
+            .law_of(self.node)
             .evaluate_law(measured, &reference)
             .map_err(|e| FormationError::control(self.node, e))?;
         self.publish(sh, measured, &law);

@@ -32,6 +32,7 @@ mod config;
 mod depth_first;
 mod error;
 pub mod faults;
+mod follower_laws;
 mod follower_step;
 pub mod formation;
 pub mod graph;
