@@ -19,6 +19,7 @@ pub mod animate;
 pub mod atomic;
 pub mod curves;
 pub mod error;
+pub mod law_setup;
 pub mod log;
 pub mod output;
 pub mod pipeline;

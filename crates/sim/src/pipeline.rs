@@ -67,8 +67,11 @@ pub fn run_scenario_text(
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Job, SimError> {
     let scenario = Scenario::from_toml_str(text)?;
-    let formation = build(&scenario)?;
-    let run = simulate(&scenario, formation, progress)?;
+    let run = if scenario.uses_lee() {
+        simulate(&scenario, crate::law_setup::build(&scenario)?, progress)?
+    } else {
+        simulate(&scenario, build(&scenario)?, progress)?
+    };
     let dir = out.map_or_else(|| Path::new("out").join(&scenario.name), Path::to_path_buf);
     let written = write_run(&dir, &scenario, &run.log, &run.summary)?;
     Ok(Job {

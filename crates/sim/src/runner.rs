@@ -9,6 +9,7 @@
 use std::time::Instant;
 
 use nalgebra::Vector3;
+use vtol_control::TrackingLaw;
 use vtol_dynamics::VehicleState;
 use vtol_formation::Formation;
 
@@ -46,7 +47,12 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
 
 /// One log row per agent at the formation's current time, from the state snapshot taken
 /// at that time and the control outputs evaluated there.
-fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>], t: f64) {
+fn record<L: TrackingLaw<f64> + Sync>(
+    log: &mut Log,
+    formation: &Formation<f64, L>,
+    states: &[VehicleState<f64>],
+    t: f64,
+) {
     let Some(leader) = states.first() else {
         return;
     };
@@ -93,7 +99,7 @@ fn record(log: &mut Log, formation: &Formation<f64>, states: &[VehicleState<f64>
 
 /// Copies the formation's fault state into the summary: each follower's orphan time and
 /// rotor saturation count, the fault events, and one error line per orphaned follower.
-fn report_faults(formation: &Formation<f64>, summary: &mut Summary) {
+fn report_faults<L: TrackingLaw<f64> + Sync>(formation: &Formation<f64, L>, summary: &mut Summary) {
     summary.fault_events = formation.events().to_vec();
     for f in &mut summary.followers {
         let Some(status) = formation.status(f.id) else {
@@ -124,14 +130,17 @@ pub fn run_with_progress(
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Run, RunError> {
     s.validate()?;
+    if s.uses_lee() {
+        return simulate(s, crate::law_setup::build(s)?, progress);
+    }
     simulate(s, build(s)?, progress)
 }
 
 /// Runs a formation built from `s` (by [`build`] or [`crate::setup::build_with`]) over
 /// the scenario's horizon, as [`run_with_progress`] does, without validating `s` again.
-pub fn simulate(
+pub fn simulate<L: TrackingLaw<f64> + Sync>(
     s: &Scenario,
-    mut formation: Formation<f64>,
+    mut formation: Formation<f64, L>,
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Run, RunError> {
     let sim = &s.simulation;

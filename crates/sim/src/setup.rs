@@ -45,7 +45,7 @@ fn schedule(s: &Scenario) -> Box<dyn InputSchedule<f64> + Send> {
 }
 
 /// Maps a formation error at construction (t = t0) to the scenario field it comes from.
-fn build_error(e: FormationError) -> ScenarioError {
+pub(crate) fn build_error(e: FormationError) -> ScenarioError {
     let follower_path = |i: usize| format!("followers[{}]", i.saturating_sub(1));
     match &e {
         FormationError::OutsideDomain { follower, trace } => ScenarioError::invalid(
@@ -89,7 +89,7 @@ fn build_error(e: FormationError) -> ScenarioError {
 }
 
 /// A failure of the first integrator step (t = 0 → dt), blamed as [`build_error`] does.
-fn first_step_error(e: FormationError) -> ScenarioError {
+pub(crate) fn first_step_error(e: FormationError) -> ScenarioError {
     match build_error(e) {
         ScenarioError::Invalid { path, reason } => ScenarioError::Invalid {
             path,
@@ -180,7 +180,10 @@ pub fn check_runnable(s: &Scenario) -> Result<(), ScenarioError> {
 /// Checks what the first integrator step would refuse: every agent's rotation over one
 /// step, `|ω(0)|·dt`, below π ([`crate::scenario::check::check_first_rotation`]; the
 /// scenario's own states are checked by `validate`, a sweep's drawn states here).
-pub fn check_first_step(s: &Scenario, formation: &Formation<f64>) -> Result<(), ScenarioError> {
+pub fn check_first_step<L: vtol_control::TrackingLaw<f64> + Sync>(
+    s: &Scenario,
+    formation: &Formation<f64, L>,
+) -> Result<(), ScenarioError> {
     let dt = s.simulation.integrator.step_s;
     for (a, state) in formation.states().iter().enumerate() {
         let path = if a == 0 {

@@ -31,6 +31,7 @@ impl Scenario {
         let params = self.vehicle.params()?;
         self.validate_thrust_bound()?;
         self.validate_gains(params)?;
+        self.lee_gains()?;
         let dt = self.simulation.integrator.step_s;
         let leader = self.leader.initial_state()?;
         check_first_rotation(

@@ -24,6 +24,7 @@
 
 pub mod check;
 pub mod faults;
+pub mod law;
 pub mod sweep;
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
@@ -33,6 +34,7 @@ use vtol_formation::KinematicsMode;
 
 use crate::error::ScenarioError;
 use faults::FaultsSpec;
+use law::{LawName, LeeGainsSpec};
 use sweep::SweepSpec;
 
 /// A complete simulation scenario (one TOML file).
@@ -67,6 +69,12 @@ pub struct Scenario {
     /// loss), each off by default. Absent: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub faults: Option<FaultsSpec>,
+    /// The followers' tracking law (see [`law`]): `"peng2018"` (default) or `"lee2010"`.
+    #[serde(default, skip_serializing_if = "LawName::is_default")]
+    pub controller: LawName,
+    /// The Lee 2010 gains (`[lee_gains]`, see [`law`]); absent: matched to `[gains]`.
+    #[serde(default, rename = "lee_gains", skip_serializing_if = "Option::is_none")]
+    pub lee_gains_table: Option<LeeGainsSpec>,
 }
 
 /// Mass, inertia and gravity (SI units).
@@ -217,6 +225,9 @@ pub struct Follower {
     pub angular_velocity_rad_s: [f64; 3],
     /// `d_i0`, m: the goal is `p_i → p_0 + d_i0` (Theorem 2).
     pub offset_m: [f64; 3],
+    /// This follower's law, overriding the scenario's `controller` (see [`law`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<LawName>,
 }
 
 /// Integration and logging settings.

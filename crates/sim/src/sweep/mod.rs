@@ -103,6 +103,13 @@ impl SweepPlan {
                 "--shard {shard}: more shards than the {samples} samples"
             )));
         }
+        if scenario.uses_lee() {
+            return Err(SweepError::Argument(
+                "controller = \"lee2010\": sweeps fly the paper's law only (every sample is \
+                 judged by its Theorem 1 band and Lemma 4's D); use `vtol-sim run`"
+                    .into(),
+            ));
+        }
         let spec = scenario.sweep.clone().unwrap_or_default();
         spec.validate()?;
         // The nominal scenario must itself be runnable (Theorem 1's gains, Lemma 4's D):

@@ -329,7 +329,7 @@ fn main() -> ExitCode {
 fn validate(path: &Path, quiet: bool) -> Result<(), Failure> {
     let s = Scenario::from_file(path).map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
     // Theorem 1's gains, Lemma 4's domain and the first step, on the built formation.
-    vtol_sim::setup::check_runnable(&s)
+    vtol_sim::law_setup::check_runnable(&s)
         .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
     if !quiet {
         outln!(
