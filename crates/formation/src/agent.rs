@@ -3,7 +3,9 @@
 
 use nalgebra::RealField;
 use vtol_control::TrackingReference;
-use vtol_dynamics::{Inputs, QuadMixer, VehicleParams, VehicleState};
+use vtol_dynamics::{Inputs, VehicleParams, VehicleState};
+
+use crate::actuation::Actuator;
 
 use crate::faults::{FollowerStatus, NoiseSample, SensorNoise};
 use crate::link::{DelayLine, Posted};
@@ -17,7 +19,7 @@ pub(crate) struct Shared<T: RealField + Copy, L> {
     pub(crate) law: L,
     pub(crate) kinematics: KinematicsMode,
     pub(crate) noise: Option<SensorNoise>,
-    pub(crate) mixer: Option<QuadMixer<T>>,
+    pub(crate) mixer: Option<Actuator<T>>,
     pub(crate) seed: u64,
     /// Message delay `k`, control periods.
     pub(crate) delay: usize,

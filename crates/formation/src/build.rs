@@ -116,7 +116,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
         let lambda_w = lambda_weights(&graph, &lambda)?;
         let gamma_w = gamma_weights(&lambda_w);
         let mixer = match &faults.rotor_limits {
-            Some(r) => Some(r.mixer::<T>()?),
+            Some(r) => Some(r.actuator::<T>()?),
             None => None,
         };
         let delay = faults.delay_periods;

@@ -28,9 +28,11 @@
 
 use nalgebra::{RealField, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
-use vtol_dynamics::{DynamicsError, QuadMixer, VehicleState};
+use vtol_dynamics::{Allocator, DynamicsError, QuadMixer, VehicleState};
 use vtol_so3::exp;
 
+use crate::actuation::Actuator;
+pub use crate::actuation::{Airframe, RotorAllocation};
 use crate::graph::Graph;
 use crate::rng::SplitMix64;
 
@@ -82,6 +84,12 @@ pub struct RotorLimits {
     pub min_thrust: f64,
     /// Maximum rotor thrust, N (`> min_thrust`).
     pub max_thrust: f64,
+    /// The rotor layout (default "+").
+    #[serde(default)]
+    pub layout: Airframe,
+    /// How commands beyond the limits are cut (default prioritised).
+    #[serde(default)]
+    pub allocation: RotorAllocation,
 }
 
 /// A wind force `F(t) = constant + gust(t)` (inertial frame, N). Each axis of each
@@ -199,7 +207,7 @@ impl FaultConfig {
             )?;
         }
         if let Some(r) = &self.rotor_limits {
-            r.mixer::<f64>()?;
+            r.actuator::<f64>()?;
         }
         if let Some(w) = &self.wind {
             for c in w.constant {
@@ -251,6 +259,27 @@ impl FaultConfig {
 }
 
 impl RotorLimits {
+    /// The actuator of these limits: the layout's allocator (`c_q = c_τ c_ω`) with the
+    /// thrust limits, and the saturation mode.
+    pub(crate) fn actuator<T: RealField + Copy>(&self) -> Result<Actuator<T>, FaultError> {
+        let c = nalgebra::convert::<f64, T>;
+        let (d, cf, cq) = (
+            c(self.arm_length),
+            c(self.thrust_coefficient),
+            c(self.torque_coefficient * self.thrust_coefficient),
+        );
+        match self.layout {
+            Airframe::Plus => Allocator::quad_plus(d, cf, cq),
+            Airframe::X => Allocator::quad_x(d, cf, cq),
+        }
+        .and_then(|a| a.with_thrust_limits(c(self.min_thrust), c(self.max_thrust)))
+        .map(|allocator| Actuator {
+            allocator,
+            mode: self.allocation,
+        })
+        .map_err(FaultError::Mixer)
+    }
+
     /// The mixer with these limits.
     pub fn mixer<T: RealField + Copy>(&self) -> Result<QuadMixer<T>, FaultError> {
         let c = nalgebra::convert::<f64, T>;

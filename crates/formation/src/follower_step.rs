@@ -193,17 +193,18 @@ impl<T: RealField + Copy> Agent<T> {
         let Some(mixer) = &sh.mixer else {
             return Ok(law.inputs);
         };
-        let cmd = mixer
-            .allocate(&law.inputs)
-            .map_err(|source| FormationError::Dynamics {
-                vehicle: Some(self.node),
-                source,
-            })?;
+        let (applied, saturated) =
+            mixer
+                .apply(&law.inputs)
+                .map_err(|source| FormationError::Dynamics {
+                    vehicle: Some(self.node),
+                    source,
+                })?;
         if ev.record {
-            self.cold.status.saturated = cmd.saturated;
-            self.cold.status.saturated_periods += u64::from(cmd.saturated);
+            self.cold.status.saturated = saturated;
+            self.cold.status.saturated_periods += u64::from(saturated);
         }
-        Ok(cmd.applied)
+        Ok(applied)
     }
 
     /// Keeps the measured state and the law's output for the accessors, and the message

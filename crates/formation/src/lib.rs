@@ -24,6 +24,7 @@
 //! `−R e₃`, body-frame `ω` and `τ`, SI units.
 #![warn(missing_docs)]
 
+mod actuation;
 mod agent;
 mod agents;
 mod build;

@@ -9,6 +9,7 @@ use std::f64::consts::PI;
 use nalgebra::Vector3;
 use vtol_control::Gains;
 use vtol_dynamics::{SinusoidalTorque, VehicleParams, VehicleState};
+use vtol_formation::faults::{Airframe, RotorAllocation};
 use vtol_formation::{
     Edge, FaultConfig, FaultEvent, Formation, FormationConfig, Graph, ParentLoss, RotorLimits,
     SensorNoise, Wind, hover_leader,
@@ -344,6 +345,8 @@ fn rotor_limits_report_saturation() {
             thrust_coefficient: 8.5e-6,
             min_thrust: 0.0,
             max_thrust: max,
+            layout: Airframe::Plus,
+            allocation: RotorAllocation::Prioritized,
         }),
         ..FaultConfig::default()
     };

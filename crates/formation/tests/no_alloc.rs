@@ -4,6 +4,7 @@
 
 use nalgebra::Vector3;
 use vtol_dynamics::VehicleState;
+use vtol_formation::faults::{Airframe, RotorAllocation};
 use vtol_formation::{
     ControlMode, FaultConfig, Formation, KinematicsMode, ParentLoss, RotorLimits, SensorNoise,
     Wind, flying_leader, layered,
@@ -55,6 +56,8 @@ fn all_faults() -> FaultConfig {
             thrust_coefficient: 8.5e-6,
             min_thrust: 0.0,
             max_thrust: 30.0,
+            layout: Airframe::X,
+            allocation: RotorAllocation::Prioritized,
         }),
         wind: Some(Wind {
             constant: [0.3, 0.0, 0.0],

@@ -101,6 +101,13 @@ pub struct RotorLimitsSpec {
     pub min_thrust_n: f64,
     /// Largest rotor thrust, N.
     pub max_thrust_n: f64,
+    /// `"plus"` (default, the paper's "+") or `"x"`.
+    #[serde(default)]
+    pub layout: vtol_formation::faults::Airframe,
+    /// `"prioritized"` (default: collective thrust first, then roll/pitch, then yaw) or
+    /// `"clamp"` (each rotor clamped).
+    #[serde(default)]
+    pub allocation: vtol_formation::faults::RotorAllocation,
 }
 
 /// Wind: a constant force plus seeded gusts.
@@ -201,6 +208,8 @@ impl FaultsSpec {
                 thrust_coefficient: r.thrust_coefficient_n_s2_rad2,
                 min_thrust: r.min_thrust_n,
                 max_thrust: r.max_thrust_n,
+                layout: r.layout,
+                allocation: r.allocation,
             }),
             wind: self.wind.map(|w| Wind {
                 constant: w.constant_n,
