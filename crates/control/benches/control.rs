@@ -45,6 +45,10 @@ fn bench(c: &mut Criterion) {
     group.bench_function("lee2010_evaluate", |b| {
         b.iter(|| lee.evaluate(black_box(&state), black_box(&reference)))
     });
+    let lee_sat = lee.with_feedback(vtol_control::LeeFeedback::Saturated);
+    group.bench_function("lee2010_saturated_evaluate", |b| {
+        b.iter(|| lee_sat.evaluate(black_box(&state), black_box(&reference)))
+    });
     group.bench_function("from_leader", |b| {
         b.iter(|| {
             TrackingReference::from_leader(

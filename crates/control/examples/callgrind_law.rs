@@ -1,15 +1,32 @@
 //! A fixed-work driver for instruction-count A/B of `evaluate_law` (100 000 evaluations
 //! at the control bench's operating point):
 //! `cargo build --release -p vtol-control --example callgrind_law` then
-//! `valgrind --tool=callgrind target/release/examples/callgrind_law`.
+//! `valgrind --tool=callgrind target/release/examples/callgrind_law [LAW]`, `LAW` one of
+//! `peng2018` (default), `lee2010`, `lee2010-sat` (the Lee 2010 baseline, linear or
+//! saturated feedback, gains matched to the paper's), all through `TrackingLaw`.
 
 use nalgebra::Vector3;
 use std::hint::black_box;
-use vtol_control::{Controller, Gains, TrackingReference};
+use vtol_control::{
+    AnyLaw, Controller, Gains, LeeController, LeeFeedback, LeeGains, TrackingLaw, TrackingReference,
+};
 use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState};
 fn main() {
     let params = VehicleParams::<f64>::paper();
-    let controller = Controller::new(params, Gains::paper(), 43.3).unwrap();
+    let g = Gains::paper();
+    let m = params.mass();
+    let lee = LeeController::new(
+        params,
+        LeeGains::uniform(m * g.k1, m * g.k2, g.alpha1 / 4.0, g.alpha2),
+    )
+    .unwrap();
+    let law = std::env::args().nth(1).unwrap_or_else(|| "peng2018".into());
+    let controller: AnyLaw<f64> = match law.as_str() {
+        "peng2018" => Controller::new(params, g, 43.3).unwrap().into(),
+        "lee2010" => lee.into(),
+        "lee2010-sat" => lee.with_feedback(LeeFeedback::Saturated).into(),
+        other => panic!("unknown law {other:?}"),
+    };
     let leader = VehicleState {
         position: Vector3::new(1.0, -2.0, -10.0),
         velocity: Vector3::new(0.45, 0.55, 0.5),
