@@ -49,6 +49,7 @@ extern crate std;
 #[cfg(feature = "alloc")]
 extern crate alloc;
 
+mod any_law;
 mod controller;
 pub mod design;
 pub mod disturbance;
@@ -65,6 +66,7 @@ mod reference;
 mod rotor;
 pub mod trajectory;
 
+pub use any_law::{AnyLaw, AnyOutput};
 pub use controller::{ControlOutput, Controller, Diagnostics, LawOutput};
 pub use error::ControlError;
 pub use flat::FlatOutputs;
@@ -73,7 +75,7 @@ pub use heading::{HeadingMode, HeadingReference, HeadingState, HybridHeading};
 pub use intermediate::{HEADING_FALLBACK_THRESHOLD, IntermediateAttitude};
 pub use jet::{Jet3, Normalized, ScalarJet};
 pub use law::TrackingLaw;
-pub use lee::{LeeController, LeeDiagnostics, LeeGains, LeeOutput};
+pub use lee::{LeeController, LeeDiagnostics, LeeFeedback, LeeGains, LeeOutput};
 pub use reference::{SET_POINT_TILT_TOLERANCE, TrackingReference};
 pub use trajectory::{Trajectory, TrajectoryError};
 

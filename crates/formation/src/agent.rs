@@ -3,7 +3,9 @@
 
 use nalgebra::RealField;
 use vtol_control::{HeadingState, TrackingReference};
-use vtol_dynamics::{Inputs, QuadMixer, VehicleParams, VehicleState};
+use vtol_dynamics::{Inputs, VehicleParams, VehicleState};
+
+use crate::actuation::Actuator;
 
 use crate::compensation::{Compensation, IntegralState};
 use crate::faults::{FollowerStatus, NoiseSample, SensorNoise};
@@ -19,7 +21,7 @@ pub(crate) struct Shared<T: RealField + Copy, L> {
     pub(crate) law: L,
     pub(crate) kinematics: KinematicsMode,
     pub(crate) noise: Option<SensorNoise>,
-    pub(crate) mixer: Option<QuadMixer<T>>,
+    pub(crate) mixer: Option<Actuator<T>>,
     pub(crate) seed: u64,
     /// Message delay `k`, control periods.
     pub(crate) delay: usize,
@@ -31,6 +33,17 @@ pub(crate) struct Shared<T: RealField + Copy, L> {
     pub(crate) compensation: Compensation<T>,
     /// The lower bound on the inherited feed-forward, if any (`vtol_follower::thrust_floor`).
     pub(crate) thrust_floor: Option<ThrustFloor<T>>,
+    /// Per-follower laws by node ([`crate::Formation::with_follower_laws`]); empty: every
+    /// follower flies `law`.
+    pub(crate) laws: Vec<L>,
+}
+
+impl<T: RealField + Copy, L> Shared<T, L> {
+    /// The law node `node` flies.
+    #[inline(always)]
+    pub(crate) fn law_of(&self, node: usize) -> &L {
+        self.laws.get(node).unwrap_or(&self.law)
+    }
 }
 
 /// The graph's edges in compressed rows by agent slot: agent `a`'s edges are

@@ -29,6 +29,17 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
         make_law: impl FnOnce(VehicleParams<T>, Gains<T>, T) -> Result<L, FormationError>,
         link: Option<Box<dyn Link<T> + Send>>,
     ) -> Result<Self, FormationError> {
+        Self::build_with_laws(config, make_law, Vec::new(), link)
+    }
+
+    /// As [`Formation::build`], with follower `i` flying `laws[i]` (by node; empty: every
+    /// follower flies the law of `make_law`).
+    pub(crate) fn build_with_laws(
+        config: FormationConfig<T>,
+        make_law: impl FnOnce(VehicleParams<T>, Gains<T>, T) -> Result<L, FormationError>,
+        laws: Vec<L>,
+        link: Option<Box<dyn Link<T> + Send>>,
+    ) -> Result<Self, FormationError> {
         let FormationConfig {
             params,
             gains,
@@ -141,7 +152,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
         let lambda_w = lambda_weights(&graph, &lambda)?;
         let gamma_w = gamma_weights(&lambda_w);
         let mixer = match &faults.rotor_limits {
-            Some(r) => Some(r.mixer::<T>()?),
+            Some(r) => Some(r.actuator::<T>()?),
             None => None,
         };
         let delay = faults.delay_periods;
@@ -313,6 +324,7 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     && !schedule.is_flat(),
                 compensation,
                 thrust_floor,
+                laws,
             },
             schedule,
             link,

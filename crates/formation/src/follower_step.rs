@@ -77,7 +77,7 @@ impl<T: RealField + Copy> Agent<T> {
             self.heading = self.select_heading(rec, sh, measured, &reference, ev)?;
         }
         let law = sh
-            .law
+            .law_of(self.node)
             .evaluate_law_with(measured, &reference, self.heading)
             .map_err(|e| FormationError::control(self.node, e))?;
         self.publish(sh, measured, &law);
@@ -101,7 +101,7 @@ impl<T: RealField + Copy> Agent<T> {
         ev: Eval,
     ) -> Result<HeadingState, FormationError> {
         let prev = rec.get(ev.w ^ 1).map_or(self.heading, |r| r.heading);
-        sh.law
+        sh.law_of(self.node)
             .select_heading(measured, reference, prev)
             .map_err(|e| FormationError::control(self.node, e))
     }
@@ -221,17 +221,18 @@ impl<T: RealField + Copy> Agent<T> {
         let Some(mixer) = &sh.mixer else {
             return Ok(law.inputs);
         };
-        let cmd = mixer
-            .allocate(&law.inputs)
-            .map_err(|source| FormationError::Dynamics {
-                vehicle: Some(self.node),
-                source,
-            })?;
+        let (applied, saturated) =
+            mixer
+                .apply(&law.inputs)
+                .map_err(|source| FormationError::Dynamics {
+                    vehicle: Some(self.node),
+                    source,
+                })?;
         if ev.record {
-            self.cold.status.saturated = cmd.saturated;
-            self.cold.status.saturated_periods += u64::from(cmd.saturated);
+            self.cold.status.saturated = saturated;
+            self.cold.status.saturated_periods += u64::from(saturated);
         }
-        Ok(cmd.applied)
+        Ok(applied)
     }
 
     /// Keeps the measured state and the law's output for the accessors, and the message
@@ -276,7 +277,7 @@ impl<T: RealField + Copy> Agent<T> {
             &rec.measured,
             reference,
         );
-        sh.law
+        sh.law_of(self.node)
             .evaluate_with(&rec.measured, &reference, rec.heading)
             .map_err(|e| FormationError::control(self.node, e))
     }

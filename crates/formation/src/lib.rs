@@ -45,6 +45,7 @@
 //! ```
 #![warn(missing_docs)]
 
+mod actuation;
 mod agent;
 mod agents;
 mod build;
@@ -54,6 +55,7 @@ mod config;
 mod depth_first;
 mod error;
 pub mod faults;
+mod follower_laws;
 mod follower_step;
 pub mod formation;
 pub mod graph;

@@ -6,27 +6,35 @@
 //! observed margin.
 
 use vtol_formation::certify::{CertifyConfig, attitude_bound_from_lyapunov};
-use vtol_formation::{Certificate, Formation, certify, gamma_weights, lambda_weights};
+use vtol_formation::{Certificate, certify, gamma_weights, lambda_weights};
 
 use crate::error::ScenarioError;
+use crate::row_diagnostics::RecordedDiagnostics;
 use crate::scenario::Scenario;
 
 /// The certificate of `s` with its formation `formation` at `t0` (for `V_R(0)`). The
 /// attitude bound `θ_E` is Lemma 4's, from the largest `V_R(0)`: exact for `Exact`
 /// kinematics, where `V_R` does not increase; an estimate for `Paper` kinematics.
-pub fn certificate(s: &Scenario, formation: &Formation<f64>) -> Result<Certificate, ScenarioError> {
+///
+/// # Errors
+/// A [`ScenarioError`] naming the graph, the followers or the gains when the certificate
+/// cannot be computed.
+pub fn certificate<F: RecordedDiagnostics>(
+    s: &Scenario,
+    formation: &F,
+) -> Result<Certificate, ScenarioError> {
     let (graph, lambda) = s.graph()?;
     let gamma = gamma_weights(
         &lambda_weights(&graph, &lambda)
             .map_err(|e| ScenarioError::invalid("graph", &e.to_string()))?,
     );
-    let outputs = formation
-        .outputs()
-        .map_err(|e| ScenarioError::invalid("followers", &e.to_string()))?;
-    let v_r0 = outputs
-        .iter()
-        .map(|o| o.diagnostics.v_r)
-        .fold(0.0, f64::max);
+    let mut v_r0 = 0.0_f64;
+    for i in 1..=graph.followers() {
+        if let Some(d) = formation.row_diagnostics(i) {
+            let d = d.map_err(|e| ScenarioError::invalid("followers", &e.to_string()))?;
+            v_r0 = v_r0.max(d.v_r);
+        }
+    }
     let g = &s.gains;
     let f0 = s.leader.inputs.thrust(&s.vehicle);
     let config = CertifyConfig {

@@ -9,12 +9,13 @@
 use std::time::Instant;
 
 use nalgebra::Vector3;
-use vtol_control::HeadingReference;
+use vtol_control::{HeadingReference, TrackingLaw};
 use vtol_dynamics::VehicleState;
 use vtol_formation::Formation;
 
 use crate::error::RunError;
 use crate::log::{Log, LogRow, quaternion_of_euler, quaternion_of_rotation};
+use crate::row_diagnostics::RecordedDiagnostics;
 use crate::scenario::Scenario;
 use crate::setup::build;
 use crate::summary::{StepExtrema, Summary, SummaryContext, first_non_finite, summarise};
@@ -48,15 +49,18 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
 /// One log row per agent at the formation's current time, from the state snapshot taken
 /// at that time and the control outputs evaluated there. The diagnostics columns (`R_c`,
 /// `e_E`, `V_p`, `V_R`, heading state) are the recorded evaluation's
-/// ([`Formation::output`]); the margin of (21) is `f − (f_d − band)`, `band = m(k1 + k2)`.
-/// Allocation-free. Fails only where [`Formation::output`] does.
-fn record(
+/// ([`crate::row_diagnostics`]); the margin of (21) is `f − (f_d − band)`,
+/// `band = m(k1 + k2)`. Allocation-free. Fails only where the recorded output does.
+fn record<L: TrackingLaw<f64> + Sync>(
     log: &mut Log,
-    formation: &Formation<f64>,
+    formation: &Formation<f64, L>,
     states: &[VehicleState<f64>],
     t: f64,
     band: f64,
-) -> Result<(), RunError> {
+) -> Result<(), RunError>
+where
+    Formation<f64, L>: RecordedDiagnostics,
+{
     let Some(leader) = states.first() else {
         return Ok(());
     };
@@ -86,8 +90,8 @@ fn record(
     {
         let agent = i + 1;
         let d = offsets.get(agent).copied().unwrap_or_else(Vector3::zeros);
-        let diag = match formation.output(agent) {
-            Some(Ok(o)) => o.diagnostics,
+        let diag = match formation.row_diagnostics(agent) {
+            Some(Ok(d)) => d,
             Some(Err(e)) => {
                 return Err(RunError::Step {
                     time_s: t,
@@ -122,7 +126,7 @@ fn record(
             velocity_error: arr(&(state.velocity - leader.velocity)),
             rate_error: arr(&(state.angular_velocity - e.inverse() * leader.angular_velocity)),
             heading_fallback: out.heading_fallback,
-            commanded_attitude: quaternion_of_rotation(&diag.intermediate_attitude),
+            commanded_attitude: quaternion_of_rotation(&diag.commanded),
             e_e: arr(&diag.e_e),
             v_p: diag.v_p,
             v_r: diag.v_r,
@@ -136,7 +140,7 @@ fn record(
 
 /// Copies the formation's fault state into the summary: each follower's orphan time and
 /// rotor saturation count, the fault events, and one error line per orphaned follower.
-fn report_faults(formation: &Formation<f64>, summary: &mut Summary) {
+fn report_faults<L: TrackingLaw<f64> + Sync>(formation: &Formation<f64, L>, summary: &mut Summary) {
     summary.fault_events = formation.events().to_vec();
     for f in &mut summary.followers {
         let Some(status) = formation.status(f.id) else {
@@ -167,16 +171,22 @@ pub fn run_with_progress(
     progress: &mut dyn FnMut(Progress) -> bool,
 ) -> Result<Run, RunError> {
     s.validate()?;
+    if s.uses_lee() {
+        return simulate(s, crate::law_setup::build(s)?, progress);
+    }
     simulate(s, build(s)?, progress)
 }
 
 /// Runs a formation built from `s` (by [`build`] or [`crate::setup::build_with`]) over
 /// the scenario's horizon, as [`run_with_progress`] does, without validating `s` again.
-pub fn simulate(
+pub fn simulate<L: TrackingLaw<f64> + Sync>(
     s: &Scenario,
-    mut formation: Formation<f64>,
+    mut formation: Formation<f64, L>,
     progress: &mut dyn FnMut(Progress) -> bool,
-) -> Result<Run, RunError> {
+) -> Result<Run, RunError>
+where
+    Formation<f64, L>: RecordedDiagnostics,
+{
     let sim = &s.simulation;
     let dt = sim.integrator.step_s;
     let steps = sim.steps();

@@ -40,6 +40,7 @@ impl Scenario {
             self.gains.k1 + self.gains.k2,
             self.gains.f_min_n,
         )?;
+        self.lee_gains()?;
         let dt = self.simulation.integrator.step_s;
         let leader = self.leader.initial_state()?;
         check_first_rotation(

@@ -25,6 +25,7 @@
 pub mod check;
 pub mod faults;
 pub mod heading;
+pub mod law;
 pub mod sweep;
 pub mod thrust_floor;
 pub mod trajectory;
@@ -36,6 +37,7 @@ use vtol_formation::KinematicsMode;
 
 use crate::error::ScenarioError;
 use faults::FaultsSpec;
+use law::{LawName, LeeGainsSpec};
 use sweep::SweepSpec;
 use trajectory::{CompensationSpec, TrajectorySpec};
 
@@ -75,6 +77,12 @@ pub struct Scenario {
     /// action; [`trajectory`]). Absent: none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compensation: Option<CompensationSpec>,
+    /// The followers' tracking law (see [`law`]): `"peng2018"` (default) or `"lee2010"`.
+    #[serde(default, skip_serializing_if = "LawName::is_default")]
+    pub controller: LawName,
+    /// The Lee 2010 gains (`[lee_gains]`, see [`law`]); absent: matched to `[gains]`.
+    #[serde(default, rename = "lee_gains", skip_serializing_if = "Option::is_none")]
+    pub lee_gains_table: Option<LeeGainsSpec>,
 }
 
 /// Mass, inertia and gravity (SI units).
@@ -236,6 +244,9 @@ pub struct Follower {
     pub angular_velocity_rad_s: [f64; 3],
     /// `d_i0`, m: the goal is `p_i → p_0 + d_i0` (Theorem 2).
     pub offset_m: [f64; 3],
+    /// This follower's law, overriding the scenario's `controller` (see [`law`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<LawName>,
 }
 
 /// Integration and logging settings.
