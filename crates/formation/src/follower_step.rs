@@ -69,10 +69,10 @@ impl<T: RealField + Copy> Agent<T> {
             None => truth,
         };
         let reference = self.reference(rec, fleet, parents, ev)?;
-        let law = sh
-            .law
-            .evaluate_law(measured, &reference)
-            .map_err(|e| FormationError::control(self.node, e))?;
+        let law = match sh.law.evaluate_law(measured, &reference) {
+            Ok(law) => law,
+            Err(e) => return Err(FormationError::control(self.node, e)),
+        };
         self.publish(sh, measured, &law);
         let inputs = self.actuate(sh, &law, ev)?;
         if ev.record {
@@ -149,17 +149,22 @@ impl<T: RealField + Copy> Agent<T> {
             Parents::Inbox(&cold.inbox)
         };
         let sh = fleet.shared;
-        let vl =
-            read_virtual_leader(&sh.params, sh.kinematics, parents, live).map_err(|source| {
-                FormationError::VirtualLeader {
+        // Read in place: the virtual leader is large, and moving it out of the `Result`
+        // (`map_err`, `?`) copies it.
+        let vl = read_virtual_leader(&sh.params, sh.kinematics, parents, live);
+        let vl = match &vl {
+            Ok(vl) => vl,
+            Err(source) => {
+                return Err(FormationError::VirtualLeader {
                     follower: i,
-                    source,
-                }
-            })?;
+                    source: source.clone(),
+                });
+            }
+        };
         if ev.record
             && let Some(r) = rec.get_mut(ev.w)
         {
-            r.vl = vl;
+            r.vl = *vl;
         }
         Ok(vl.reference(&self.sent.offset))
     }
