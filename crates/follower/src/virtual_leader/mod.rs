@@ -103,6 +103,7 @@ impl<T: RealField + Copy> VirtualLeader<T> {
     /// The tracking reference of a follower with offset `d_i0`: the law's position error
     /// `e_p = p_i − reference.position` is then `p_i − d_i0 − p_vt` (Algorithm 1, step 3),
     /// with `v_vt`, the feed-forward of (33) and `b1d = R_vt e₁` (step 5) with derivatives.
+    #[inline(always)]
     pub fn reference(&self, offset: &Vector3<T>) -> TrackingReference<T> {
         let [heading, heading_dot, heading_ddot] = self.heading();
         TrackingReference {
