@@ -174,20 +174,30 @@ impl<T: RealField + Copy> Agent<T> {
             Parents::Inbox(&cold.inbox)
         };
         let sh = fleet.shared;
-        let mut vl =
-            read_virtual_leader(&sh.params, sh.kinematics, parents, live).map_err(|source| {
-                FormationError::VirtualLeader {
+        // Read in place: the virtual leader is large, and moving it out of the `Result`
+        // (`map_err`, `?`) copies it.
+        let vl = read_virtual_leader(&sh.params, sh.kinematics, parents, live);
+        let vl = match &vl {
+            Ok(vl) => vl,
+            Err(source) => {
+                return Err(FormationError::VirtualLeader {
                     follower: i,
-                    source,
-                }
-            })?;
-        if let Some(floor) = &sh.thrust_floor {
-            vl = floor.apply(&vl, sh.params.mass());
-        }
+                    source: source.clone(),
+                });
+            }
+        };
+        let floored;
+        let vl = match &sh.thrust_floor {
+            Some(floor) => {
+                floored = floor.apply(vl, sh.params.mass());
+                &floored
+            }
+            None => vl,
+        };
         if ev.record
             && let Some(r) = rec.get_mut(ev.w)
         {
-            r.vl = vl;
+            r.vl = *vl;
         }
         Ok(vl.reference(&self.sent.offset))
     }

@@ -134,6 +134,7 @@ impl<T: RealField + Copy> VirtualLeader<T> {
     /// assert_eq!(r.heading, vl.heading()[0]);
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
+    #[inline(always)]
     pub fn reference(&self, offset: &Vector3<T>) -> TrackingReference<T> {
         let [heading, heading_dot, heading_ddot] = self.heading();
         TrackingReference {
