@@ -25,6 +25,7 @@
 pub mod check;
 pub mod faults;
 pub mod heading;
+pub mod step_check;
 pub mod sweep;
 pub mod thrust_floor;
 

@@ -338,6 +338,10 @@ fn validate(path: &Path, quiet: bool) -> Result<(), Failure> {
     for w in certificate.warnings() {
         eprintln!("vtol-sim: warning: {}: {w}", path.display());
     }
+    // The step against the closed loop's linearised modes (`Scenario::step_warnings`).
+    for w in s.step_warnings() {
+        eprintln!("vtol-sim: warning: {}: {w}", path.display());
+    }
     if !quiet {
         outln!(
             "{}: valid ({} followers, {} edges, {} s at {} s steps)",
