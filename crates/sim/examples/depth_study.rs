@@ -141,8 +141,14 @@ fn run(depth: usize, width: usize, seed: u64, floor: bool, seconds: f64) -> Row 
         }
         if k % 50 == 0 {
             let states = f.states();
+            // The virtual leaders are recorded at the start of the last step (at t0 before
+            // any): carry them to the states' time with their velocity (residual
+            // ‖v̇‖dt²/2), else the lag ‖v_vt‖dt reads as a tracking error (it grew to
+            // 0.96 m by 180 s on depth 2, width 2, every follower alike: the leader speeds
+            // up over the horizon).
+            let lag = if k == 0 { 0.0 } else { dt };
             let out = f.virtual_leaders().enumerate().any(|(i, vl)| {
-                let target = vl.position + offsets[i];
+                let target = vl.position + vl.velocity * lag + offsets[i];
                 (states[i + 1].position - target).norm() >= 0.1
             });
             if out {
