@@ -26,6 +26,7 @@ pub mod check;
 pub mod faults;
 pub mod heading;
 pub mod law;
+pub mod step_check;
 pub mod sweep;
 pub mod thrust_floor;
 pub mod trajectory;
