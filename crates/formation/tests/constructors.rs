@@ -68,7 +68,9 @@ proptest! {
     /// same configuration with the rotation unspoilt is accepted.
     #[test]
     fn formation_refuses_attitudes_that_are_not_rotations(
-        axis in prop::array::uniform3(-3.0..3.0f64),
+        // |axis| ≤ 1.5·√3 ≈ 2.6 rad < π: the unspoilt attitudes stay inside Lemma 4's
+        // domain D (tr E > −1), so only the spoiling can be refused.
+        axis in prop::array::uniform3(-1.5..1.5f64),
         kind in 0..3usize,
         size in -6.0..-1.0f64,
         who in 0..4usize,
