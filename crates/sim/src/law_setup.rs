@@ -62,7 +62,7 @@ pub fn check_runnable(s: &Scenario) -> Result<(), ScenarioError> {
         .map_err(first_step_error)
 }
 
-/// Lemma 4's domain check of [`crate::setup::check_domain`] on the paper's followers (a
+/// Lemma 4's domain check of `setup::check_domain` on the paper's followers (a
 /// Lee follower has no `D`).
 pub fn check_domain(formation: &Formation<f64, AnyLaw<f64>>) -> Result<(), ScenarioError> {
     for i in 1..=formation.followers() {

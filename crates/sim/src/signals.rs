@@ -3,12 +3,12 @@
 //! (130 for SIGINT, 143 for SIGTERM), so an output folder is left absent, as the complete
 //! old run, or as the complete new run — never half written.
 //!
-//! Every temporary made by [`crate::atomic`] is tracked here until it is renamed into
+//! Every temporary made by `crate::atomic` is tracked here until it is renamed into
 //! place or removed. A multi-rename commit (an old run moved aside, the new one moved in,
-//! the old one removed) holds [`commit_guard`], and the signal handler waits for it, so a
+//! the old one removed) holds `commit_guard`, and the signal handler waits for it, so a
 //! signal never lands between two renames. SIGKILL cannot be caught: the temporary
 //! siblings it leaves are removed by the next write of the same folder
-//! ([`crate::atomic::replace_dir_atomic`] removes siblings of processes that have ended).
+//! (`atomic::replace_dir_atomic` removes siblings of processes that have ended).
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
