@@ -2,8 +2,14 @@
 
 use std::vec::Vec;
 
-use super::*;
+use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
+use vtol_dynamics::{VehicleParams, VehicleState};
+use vtol_so3::exp;
+
+use super::build::{several_parents, single_parent};
+use super::*;
+use crate::message::Message;
 
 fn vec3(r: f64) -> impl Strategy<Value = Vector3<f64>> {
     prop::array::uniform3(-r..r).prop_map(Vector3::from)
