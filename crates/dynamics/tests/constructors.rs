@@ -36,10 +36,15 @@ fn positive() -> impl Strategy<Value = f64> {
     (-300.0..300.0f64).prop_map(|k| 10f64.powf(k))
 }
 
+/// The field an `InvalidParameter` error names (any other error fails the test).
 fn field(e: DynamicsError) -> &'static str {
+    assert!(
+        matches!(e, DynamicsError::InvalidParameter { .. }),
+        "not InvalidParameter: {e:?}"
+    );
     match e {
         DynamicsError::InvalidParameter { field, .. } => field,
-        other => panic!("not InvalidParameter: {other}"),
+        _ => "",
     }
 }
 

@@ -2,35 +2,18 @@
 //! and has the asked number of frames; bad options exit 2 and write nothing.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vtol-sim"))
-}
+mod common;
+
+use common::{run, s};
 
 fn tmp(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vtol-animate-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let _ = std::fs::create_dir_all(&dir);
-    dir
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap_or_default()
+    common::fresh_dir("animate", tag)
 }
 
 /// A 1 s V-B run at a 5 ms step.
 fn run_dir(dir: &Path) -> PathBuf {
-    let text = include_str!("../../../scenarios/paper_formation.toml")
-        .replacen("duration_s = 60.0", "duration_s = 1.0", 1)
-        .replacen("step_s = 0.001", "step_s = 0.005", 1)
-        .replacen("formats = [\"png\", \"svg\"]", "formats = [\"png\"]", 1);
-    let sc = dir.join("sc.toml");
-    std::fs::write(&sc, text).unwrap_or_else(|e| panic!("{e}"));
+    let sc = common::write(dir, "sc.toml", &common::paper_text(1.0, 0.005, "[\"png\"]"));
     let out = dir.join("run");
     let o = run(&["run", s(&sc), "--out", s(&out), "-q"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

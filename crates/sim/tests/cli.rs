@@ -2,31 +2,22 @@
 //! errors on bad input, with nothing written.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vtol-sim"))
-}
+mod common;
+
+use common::{bin, stderr};
 
 fn tmp(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vtol-sim-cli-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let _ = std::fs::create_dir_all(&dir);
-    dir
+    common::fresh_dir("sim-cli", tag)
 }
 
 /// The V-B scenario shortened to 1 s with PNG figures only (fast).
 fn short_scenario(dir: &Path) -> PathBuf {
-    let text = include_str!("../../../scenarios/paper_formation.toml")
-        .replacen("duration_s = 60.0", "duration_s = 1.0", 1)
-        .replacen("formats = [\"png\", \"svg\"]", "formats = [\"png\"]", 1);
-    let path = dir.join("short.toml");
-    std::fs::write(&path, text).unwrap_or_default();
-    path
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::write(
+        dir,
+        "short.toml",
+        &common::paper_text(1.0, 0.001, "[\"png\"]"),
+    )
 }
 
 #[test]

@@ -4,40 +4,19 @@
 //! exits quietly, without a panic message.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::Stdio;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vtol-sim"))
-}
+mod common;
+
+use common::{bin, run, s, stderr};
 
 fn tmp(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vtol-csv-refusal-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let _ = std::fs::create_dir_all(&dir);
-    dir
+    common::fresh_dir("csv-refusal", tag)
 }
 
 /// The V-B scenario shortened to 1 s at a 5 ms step, PNG only.
 fn scenario(dir: &Path) -> PathBuf {
-    let text = include_str!("../../../scenarios/paper_formation.toml")
-        .replacen("duration_s = 60.0", "duration_s = 1.0", 1)
-        .replacen("step_s = 0.001", "step_s = 0.005", 1)
-        .replacen("formats = [\"png\", \"svg\"]", "formats = [\"png\"]", 1);
-    let path = dir.join("sc.toml");
-    std::fs::write(&path, text).unwrap_or_else(|e| panic!("{e}"));
-    path
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap_or_default()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    common::write(dir, "sc.toml", &common::paper_text(1.0, 0.005, "[\"png\"]"))
 }
 
 /// Replaces cell `col` of line `line` (0-based, header = 0) of the CSV file at `path`.

@@ -9,13 +9,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const PAPER: &str = include_str!("../../../scenarios/paper_formation.toml");
+mod common;
+
+use common::PAPER;
 
 fn scratch(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("vtol-interrupt-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("mkdir");
-    d
+    common::fresh_dir("interrupt", tag)
 }
 
 /// A scenario file of `duration` seconds at 1 ms steps, with the PNG figures.
@@ -236,12 +235,11 @@ fn the_next_run_removes_the_temporaries_of_ended_processes() {
 #[test]
 fn an_interrupted_sweep_leaves_no_temporary_and_no_mix() {
     let root = scratch("sweep");
-    let text = PAPER
-        .replacen("duration_s = 60.0", "duration_s = 4.0", 1)
-        .replacen("step_s = 0.001", "step_s = 0.005", 1)
-        .replacen("formats = [\"png\", \"svg\"]", "formats = [\"png\"]", 1);
-    let sc = root.join("sweep.toml");
-    std::fs::write(&sc, text).expect("write");
+    let sc = common::write(
+        &root,
+        "sweep.toml",
+        &common::paper_text(4.0, 0.005, "[\"png\"]"),
+    );
     let sweep = |samples: &str, out: &Path| {
         let t0 = Instant::now();
         let o = Command::new(env!("CARGO_BIN_EXE_vtol-sim"))

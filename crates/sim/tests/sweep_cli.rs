@@ -3,40 +3,19 @@
 //! write nothing.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vtol-sim"))
-}
+mod common;
+
+use common::{run, s, stderr};
 
 fn tmp(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vtol-sweep-cli-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    let _ = std::fs::create_dir_all(&dir);
-    dir
+    common::fresh_dir("sweep-cli", tag)
 }
 
 /// The V-B scenario shortened to 2 s at a 5 ms step, PNG only, `extra` appended.
 fn scenario(dir: &Path, name: &str, extra: &str) -> PathBuf {
-    let text = include_str!("../../../scenarios/paper_formation.toml")
-        .replacen("duration_s = 60.0", "duration_s = 2.0", 1)
-        .replacen("step_s = 0.001", "step_s = 0.005", 1)
-        .replacen("formats = [\"png\", \"svg\"]", "formats = [\"png\"]", 1);
-    let path = dir.join(name);
-    std::fs::write(&path, format!("{text}\n{extra}")).unwrap_or_default();
-    path
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap_or_default()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    let text = common::paper_text(2.0, 0.005, "[\"png\"]");
+    common::write(dir, name, &format!("{text}\n{extra}"))
 }
 
 #[test]

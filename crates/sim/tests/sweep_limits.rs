@@ -10,13 +10,12 @@ use vtol_sim::Scenario;
 use vtol_sim::scenario::faults::{MAX_DELAY_SLOTS, MAX_GUST_TERMS};
 use vtol_sim::sweep::{MAX_SAMPLES, MAX_THREADS};
 
-const PAPER: &str = include_str!("../../../scenarios/paper_formation.toml");
+mod common;
+
+use common::{PAPER, s};
 
 fn tmp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("vtol-sweep-limits-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("mkdir");
-    d
+    common::fresh_dir("sweep-limits", tag)
 }
 
 fn sim(args: &[&str]) -> Output {
@@ -25,10 +24,6 @@ fn sim(args: &[&str]) -> Output {
         .args(args)
         .output()
         .expect("spawn")
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("utf-8 path")
 }
 
 /// Exit status 2, one stderr line holding `words`, and `out` not written.
@@ -43,13 +38,7 @@ fn refused(args: &[&str], words: &str, out: &Path) {
 
 /// The V-B scenario at 1 s and 5 ms steps, PNG only.
 fn short(dir: &Path) -> PathBuf {
-    let text = PAPER
-        .replacen("duration_s = 60.0", "duration_s = 1.0", 1)
-        .replacen("step_s = 0.001", "step_s = 0.005", 1)
-        .replacen("formats = [\"png\", \"svg\"]", "formats = [\"png\"]", 1);
-    let p = dir.join("sc.toml");
-    std::fs::write(&p, text).expect("write");
-    p
+    common::write(dir, "sc.toml", &common::paper_text(1.0, 0.005, "[\"png\"]"))
 }
 
 #[test]

@@ -108,9 +108,13 @@ fn refused(text: &str) -> (String, String) {
         Err(e) => e,
         Ok(s) => vtol_sim::setup::build(&s).err().expect("refused"),
     };
+    assert!(
+        matches!(e, ScenarioError::Invalid { .. }),
+        "not an Invalid error: {e:?}"
+    );
     match e {
         ScenarioError::Invalid { path, reason } => (path, reason),
-        other => panic!("not an Invalid error: {other}"),
+        other => (String::new(), other.to_string()),
     }
 }
 
