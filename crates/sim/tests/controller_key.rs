@@ -69,11 +69,10 @@ fn refuses_bad_keys_with_their_path() {
     assert!(e.contains("feedback"), "{e}");
     let e = scenario("", "[lee_gains]\nkz = 1.0", "", 1.0).unwrap_err();
     assert!(e.contains("kz"), "{e}");
+    // A sweep of a Lee scenario is planned with its laws (tests/sweep_laws.rs runs them).
     let s = scenario("controller = \"lee2010\"", "", "", 1.0).unwrap();
-    let e = vtol_sim::sweep::SweepPlan::new(s, 1, 4, vtol_sim::sweep::Shard::WHOLE)
-        .err()
-        .unwrap();
-    assert!(e.to_string().contains("lee2010"), "{e}");
+    let plan = vtol_sim::sweep::SweepPlan::new(s, 1, 4, vtol_sim::sweep::Shard::WHOLE).unwrap();
+    assert_eq!(plan.scenario.follower_laws(), [LawName::Lee2010; 3]);
 }
 
 /// All followers on the saturated Lee law (60 s at 10 ms): every follower converges (the

@@ -7,28 +7,14 @@
 
 use std::path::{Path, PathBuf};
 
-use vtol_sim::Scenario;
 use vtol_sim::sweep::{self, Shard, SweepPlan, SweepSpec};
 
-const PAPER: &str = include_str!("../../../scenarios/paper_formation.toml");
+mod common;
 
-/// The V-B scenario at a 5 ms step over `duration` s, with `formats` image formats.
-fn paper(duration: f64, formats: &str) -> Scenario {
-    let text = PAPER
-        .replacen("step_s = 0.001", "step_s = 0.005", 1)
-        .replacen(
-            "duration_s = 60.0",
-            &format!("duration_s = {duration:?}"),
-            1,
-        )
-        .replacen("formats = [\"png\", \"svg\"]", formats, 1);
-    Scenario::from_toml_str(&text).unwrap_or_else(|e| panic!("{e}"))
-}
+use common::paper;
 
 fn tmp(tag: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vtol-sweep-{}-{tag}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    common::fresh_dir("sweep", tag)
 }
 
 fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
@@ -48,7 +34,7 @@ fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
 fn results_do_not_depend_on_threads_or_shards() {
     // 20 s is enough for determinism (convergence is not the point here); 7 samples split
     // 3 ways gives shards of 2, 2 and 3 samples.
-    let s = paper(20.0, "formats = [\"png\", \"svg\"]");
+    let s = paper(20.0, "[\"png\", \"svg\"]");
     let samples = 7;
     let plan = SweepPlan::new(s, 42, samples, Shard::WHOLE).unwrap_or_else(|e| panic!("{e}"));
     let one = sweep::run_sweep(&plan, Some(1), &|_| {}).unwrap_or_else(|e| panic!("{e}"));
@@ -63,14 +49,7 @@ fn results_do_not_depend_on_threads_or_shards() {
     );
     assert!(one.iter().all(|o| o.error.is_none()), "{one:?}");
     // Replaying one sample alone (`vtol-sim sample`) gives the same figures.
-    let (sample_scenario, replay) = sweep::sample::replay(&plan.scenario, &plan.spec(), 42, 2)
-        .unwrap_or_else(|e| panic!("{e}"));
-    let peak = replay
-        .summary
-        .followers
-        .iter()
-        .map(|f| f.peak_torque_n_m)
-        .fold(0.0, f64::max);
+    let (sample_scenario, peak) = common::replay(&plan, 2);
     assert_eq!(Some(peak), one[2].peak_torque_n_m);
     // Its stand-alone scenario starts from the drawn states (not the nominal ones).
     assert!(sample_scenario.followers[0].position_m != plan.scenario.followers[0].position_m);
@@ -117,7 +96,7 @@ fn fault_free_paper_sweep_converges_in_every_sample() {
     // With such attitudes the slowest of 32 samples (seed 3) converged at 71 s (release
     // build, `vtol-sim sweep`), later than the paper's 60 s horizon, so the horizon is
     // 120 s here.
-    let s = paper(120.0, "formats = []");
+    let s = paper(120.0, "[]");
     let plan = SweepPlan::new(s, 1, 8, Shard::WHOLE).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(plan.spec(), SweepSpec::default());
     let out = sweep::run_sweep(&plan, None, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
@@ -150,7 +129,7 @@ fn fault_free_paper_sweep_converges_in_every_sample() {
 fn sampling_options_gains_lambda_and_random_graphs() {
     // Gains ±10 %, λ in [0.3, 0.7] and a random layered graph (width 2, ≤ 2 parents) per
     // sample; 10 s are enough to check that the draws land in the scenario each sample runs.
-    let mut s = paper(10.0, "formats = []");
+    let mut s = paper(10.0, "[]");
     s.sweep = Some(SweepSpec {
         gain_scale_range: 0.1,
         lambda_range: Some([0.3, 0.7]),

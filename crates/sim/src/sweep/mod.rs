@@ -5,6 +5,9 @@
 //! - [`shard`] the `K/N` slice of a sweep one job runs (the ranges are the scenario's
 //!   `[sweep]` table, [`crate::scenario::sweep`]);
 //! - [`sample`] one sample's generator, draws and outcome;
+//! - [`laws`] the followers' laws: `controller = "lee2010"` (or a per-follower mix) flies
+//!   the very samples the paper's sweep of the scenario draws, so laws compare pair by
+//!   pair;
 //! - [`stats`] the Wilson interval, quantiles and the summary;
 //! - [`table`] `samples.csv`;
 //! - [`figures`] the histogram and scatter figures;
@@ -16,6 +19,7 @@
 
 pub mod figures;
 pub mod io;
+pub mod laws;
 pub mod sample;
 pub mod shard;
 pub mod shard_env;
@@ -115,18 +119,12 @@ impl SweepPlan {
                 "--shard {shard}: more shards than the {samples} samples"
             )));
         }
-        if scenario.uses_lee() {
-            return Err(SweepError::Argument(
-                "controller = \"lee2010\": sweeps fly the paper's law only (every sample is \
-                 judged by its Theorem 1 band and Lemma 4's D); use `vtol-sim run`"
-                    .into(),
-            ));
-        }
         let spec = scenario.sweep.clone().unwrap_or_default();
         spec.validate()?;
-        // The nominal scenario must itself be runnable (Theorem 1's gains, Lemma 4's D):
-        // refuse it as bad input here rather than fail every sample.
-        crate::setup::check_runnable(&scenario)?;
+        // The nominal scenario must itself be runnable (Theorem 1's gains, Lemma 4's D;
+        // under the paper's law too when a follower flies Lee's, as the draws are the
+        // paper's): refuse it as bad input here rather than fail every sample.
+        laws::check_runnable(&scenario)?;
         scenario.sweep = Some(spec);
         Ok(Self {
             scenario,

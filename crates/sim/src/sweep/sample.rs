@@ -19,7 +19,7 @@ use vtol_control::ControlOutput;
 use vtol_dynamics::VehicleState;
 use vtol_formation::{Formation, FormationError, layered};
 
-use crate::runner::{self, Run};
+use crate::runner::Run;
 use crate::scenario::sweep::{AttitudeSampling, SweepSpec};
 use crate::scenario::{Edge, Scenario};
 use crate::setup;
@@ -134,7 +134,8 @@ impl SampleOutcome {
 pub struct Drawn {
     /// The scenario of the sample: the base scenario with the drawn gains and graph.
     pub scenario: Scenario,
-    /// The formation at `t0`, from the drawn initial states.
+    /// The formation at `t0`, from the drawn initial states, every follower on the paper's
+    /// law (the draw's; [`super::laws::fly`] flies the scenario's own laws from its states).
     pub formation: Formation<f64>,
     /// `max_i ∠E_i(0)`, rad.
     pub initial_attitude_error: f64,
@@ -159,6 +160,8 @@ fn max_attitude_error(outputs: &[ControlOutput<f64>]) -> f64 {
 }
 
 /// Draws sample `index` of a sweep of `base` (validated) with ranges `spec` and `seed`.
+/// The draws do not depend on the followers' laws (`controller`): a sweep of `base` under
+/// Lee's law starts every sample where the paper's sweep starts it ([`super::laws`]).
 ///
 /// Order of the draws (fixed, part of the reproducibility contract): every follower's
 /// position offset (x, y, z), then velocities, then rates, then the gain factors
@@ -390,8 +393,7 @@ pub fn replay(
 ) -> Result<(Scenario, Run), String> {
     let d = draw(base, spec, seed, index).map_err(|e| e.reason)?;
     let scenario = sample_scenario(&d);
-    let run =
-        runner::simulate(&d.scenario, d.formation, &mut |_| true).map_err(|e| e.to_string())?;
+    let run = super::laws::fly(&d.scenario, d.formation)?;
     Ok((scenario, run))
 }
 
@@ -401,12 +403,12 @@ pub fn run_sample(base: &Scenario, spec: &SweepSpec, seed: u64, index: usize) ->
     let work = || match draw(base, spec, seed, index) {
         Err(e) => SampleOutcome::failed(index, e.attitude_draws, e.reason),
         Ok(d) => {
-            let draws = d.attitude_draws;
-            match runner::simulate(&d.scenario, d.formation, &mut |_| true) {
-                Ok(run) => outcome_of(index, d.initial_attitude_error, draws, &run),
+            let (draws, initial) = (d.attitude_draws, d.initial_attitude_error);
+            match super::laws::fly(&d.scenario, d.formation) {
+                Ok(run) => outcome_of(index, initial, draws, &run),
                 Err(e) => {
-                    let mut o = SampleOutcome::failed(index, draws, e.to_string());
-                    o.initial_attitude_error_deg = Some(d.initial_attitude_error.to_degrees());
+                    let mut o = SampleOutcome::failed(index, draws, e);
+                    o.initial_attitude_error_deg = Some(initial.to_degrees());
                     o
                 }
             }
