@@ -200,6 +200,10 @@ where
     // The certified thrust margin at every depth, from the formation at t0.
     let certificate = crate::certificate::certificate(s, &formation).ok();
     let started = Instant::now();
+    // The leader's thrust f_d at t0 and its extremes over the steps (it varies along a
+    // trajectory); the scenario's nominal thrust if no step evaluates it.
+    let mut leader_thrust = None;
+    let mut leader_range = [f64::INFINITY, f64::NEG_INFINITY];
 
     // Step k goes from t_k = k·dt to t_{k+1}; its first evaluation (recorded by the
     // formation) is at t_k with the states at t_k, which is what row k pairs. The final
@@ -224,6 +228,8 @@ where
             });
         }
         let f_d = formation.leader_inputs().thrust;
+        leader_thrust.get_or_insert(f_d);
+        leader_range = [leader_range[0].min(f_d), leader_range[1].max(f_d)];
         for (x, out) in extrema.iter_mut().zip(formation.law_outputs()) {
             x.update(
                 t,
@@ -254,6 +260,7 @@ where
         }
     }
     let wall = started.elapsed().as_secs_f64();
+    let nominal_thrust = s.leader.inputs.thrust(&s.vehicle);
     let parents: Vec<Vec<usize>> = (1..agents)
         .map(|i| formation.graph().parents(i).to_vec())
         .collect();
@@ -264,7 +271,12 @@ where
         step_s: dt,
         steps,
         parents: &parents,
-        leader_thrust_n: s.leader.inputs.thrust(&s.vehicle),
+        leader_thrust_n: leader_thrust.unwrap_or(nominal_thrust),
+        leader_thrust_range_n: if leader_range[0] <= leader_range[1] {
+            leader_range
+        } else {
+            [nominal_thrust; 2]
+        },
         thrust_band_n: band,
         wall_time_s: wall,
     };

@@ -159,8 +159,14 @@ pub struct Summary {
     pub steps: usize,
     /// Logged instants.
     pub log_instants: usize,
-    /// Leader thrust `f_d`, N, used for the bounds (21)–(22).
+    /// The leader's thrust `f_d` at `t0`, N: the constant thrust of an `inputs` leader;
+    /// for a `trajectory` leader the thrust its flat outputs give at `t0` (it varies along
+    /// the path: see `leader_thrust_range_n`).
     pub leader_thrust_n: f64,
+    /// `[min, max]` of the leader's thrust `f_d` over the run's integrator steps, N: the
+    /// `f_d` of each step is what the bounds (21)–(22) and the margins use. Both equal
+    /// `leader_thrust_n` for an `inputs` leader.
+    pub leader_thrust_range_n: [f64; 2],
     /// `m(k1 + k2)`, N.
     pub thrust_band_n: f64,
     /// Wall-clock time of the simulation (not of writing outputs), s.
@@ -201,6 +207,12 @@ impl Summary {
             "{}: {} s simulated, step {} s, {} log instants, wall {:.3} s",
             self.scenario, self.duration_s, self.step_s, self.log_instants, self.wall_time_s
         );
+        let [lo, hi] = self.leader_thrust_range_n;
+        let _ = if lo == hi {
+            writeln!(out, "leader thrust f_d {lo:.3} N")
+        } else {
+            writeln!(out, "leader thrust f_d {lo:.3} to {hi:.3} N")
+        };
         let _ = writeln!(
             out,
             "{:>3} {:>9} {:>10} {:>11} {:>11} {:>10} {:>10} {:>10} {:>10} {:>8}",
@@ -257,8 +269,10 @@ pub(crate) struct SummaryContext<'a> {
     pub steps: usize,
     /// Each follower's parents, `parents[i - 1]`.
     pub parents: &'a [Vec<usize>],
-    /// Leader thrust `f_d`, N.
+    /// Leader thrust `f_d` at `t0`, N.
     pub leader_thrust_n: f64,
+    /// `[min, max]` of the leader's thrust over the steps, N.
+    pub leader_thrust_range_n: [f64; 2],
     /// `m(k1 + k2)`, N.
     pub thrust_band_n: f64,
     /// Wall time, s.
@@ -322,6 +336,7 @@ pub(crate) fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtr
         steps: ctx.steps,
         log_instants: log.instants(),
         leader_thrust_n: ctx.leader_thrust_n,
+        leader_thrust_range_n: ctx.leader_thrust_range_n,
         thrust_band_n: ctx.thrust_band_n,
         wall_time_s: ctx.wall_time_s,
         followers,
@@ -380,6 +395,8 @@ pub(crate) fn first_non_finite(
         ("duration_s", summary.duration_s),
         ("step_s", summary.step_s),
         ("leader_thrust_n", summary.leader_thrust_n),
+        ("leader_thrust_range_n[0]", summary.leader_thrust_range_n[0]),
+        ("leader_thrust_range_n[1]", summary.leader_thrust_range_n[1]),
         ("thrust_band_n", summary.thrust_band_n),
     ];
     if let Some((q, x)) = run.into_iter().find(|(_, x)| !x.is_finite()) {
@@ -443,6 +460,7 @@ mod tests {
             steps: 1,
             parents,
             leader_thrust_n: 43.3,
+            leader_thrust_range_n: [43.3, 43.3],
             thrust_band_n: 34.72,
             wall_time_s: 0.0,
         }
