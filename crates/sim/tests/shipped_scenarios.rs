@@ -1,6 +1,6 @@
-//! Every file in `scenarios/` parses, validates and passes what `vtol-sim validate` checks
+//! Every file in `scenarios/` parses, validates, passes what `vtol-sim validate` checks
 //! on the built formation (Theorem 1's gains, Lemma 4's `D`, the first step), whatever its
-//! laws; and the two scenarios no other test runs, `trajectory_lemniscate.toml` and
+//! laws, and survives a round trip through TOML; and the two scenarios no other test runs, `trajectory_lemniscate.toml` and
 //! `mixed_laws.toml`, converge, run unchanged (their own horizons and steps).
 
 use std::path::{Path, PathBuf};
@@ -30,6 +30,10 @@ fn every_shipped_scenario_is_runnable() {
     for name in &names {
         let s = load(name);
         vtol_sim::law_setup::check_runnable(&s).unwrap_or_else(|e| panic!("{name}: {e}"));
+        // Written back (as a run folder's scenario.toml) and read again, it is the same.
+        let text = s.to_toml_string().unwrap_or_else(|e| panic!("{name}: {e}"));
+        let back = Scenario::from_toml_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(back, s, "{name} changed in a round trip:\n{text}");
     }
     // The folder was read (not an empty or wrong directory): the files shipped today.
     for expected in [
