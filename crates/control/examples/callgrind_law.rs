@@ -3,12 +3,13 @@
 //! `cargo build --release -p vtol-control --example callgrind_law` then
 //! `valgrind --tool=callgrind target/release/examples/callgrind_law [LAW]`, `LAW` one of
 //! `peng2018` (default), `lee2010`, `lee2010-sat` (the Lee 2010 baseline, linear or
-//! saturated feedback, gains matched to the paper's), all through `TrackingLaw`.
+//! saturated feedback, gains matched to the paper's), all through `TrackingLaw` on the
+//! law's own type (no `AnyLaw` dispatch: the count is the law's).
 
 use nalgebra::Vector3;
 use std::hint::black_box;
 use vtol_control::{
-    AnyLaw, Controller, Gains, LeeController, LeeFeedback, LeeGains, TrackingLaw, TrackingReference,
+    Controller, Gains, LeeController, LeeFeedback, LeeGains, TrackingLaw, TrackingReference,
 };
 use vtol_dynamics::{LeaderInputs, VehicleParams, VehicleState};
 fn main() {
@@ -21,12 +22,18 @@ fn main() {
     )
     .unwrap();
     let law = std::env::args().nth(1).unwrap_or_else(|| "peng2018".into());
-    let controller: AnyLaw<f64> = match law.as_str() {
-        "peng2018" => Controller::new(params, g, 43.3).unwrap().into(),
-        "lee2010" => lee.into(),
-        "lee2010-sat" => lee.with_feedback(LeeFeedback::Saturated).into(),
+    let acc = match law.as_str() {
+        "peng2018" => run(&Controller::new(params, g, 43.3).unwrap(), &params),
+        "lee2010" => run(&lee, &params),
+        "lee2010-sat" => run(&lee.with_feedback(LeeFeedback::Saturated), &params),
         other => panic!("unknown law {other:?}"),
     };
+    println!("{acc}");
+}
+
+/// 100 000 evaluations of `controller` (monomorphised per law).
+fn run<L: TrackingLaw<f64>>(controller: &L, params: &VehicleParams<f64>) -> f64 {
+    let params = *params;
     let leader = VehicleState {
         position: Vector3::new(1.0, -2.0, -10.0),
         velocity: Vector3::new(0.45, 0.55, 0.5),
@@ -56,5 +63,5 @@ fn main() {
             .torque
             .x;
     }
-    println!("{acc}");
+    acc
 }
