@@ -255,9 +255,26 @@ impl<T: RealField + Copy> Saturation<T> {
     /// `u` at `x` (rates not yet set).
     #[inline]
     pub(crate) fn new(x: &Vector3<T>) -> Self {
+        Self::new_in::<true>(x)
+    }
+
+    /// True when `x` takes the ordinary branch, `xᵀx < 1e100`. Then `root < 1e50` too
+    /// (`√(1 + xᵀx)` rounds below `1e50` for every `xᵀx` below `1e100`; for `f32` both
+    /// bounds are `∞`), so every method below takes its ordinary branch as well.
+    #[inline(always)]
+    pub(crate) fn is_ordinary(x: &Vector3<T>) -> bool {
+        x.norm_squared() < nalgebra::convert(LARGE_NORM_SQ)
+    }
+
+    /// [`Saturation::new`]; with `SCALED = false` the caller has checked
+    /// [`Saturation::is_ordinary`] and the large branch is left out (the same formulas,
+    /// bit for bit, without the tests). `SCALED` is the same in every call on one
+    /// `Saturation`.
+    #[inline]
+    pub(crate) fn new_in<const SCALED: bool>(x: &Vector3<T>) -> Self {
         let one = T::one();
         let n2 = x.norm_squared();
-        if n2 < nalgebra::convert(LARGE_NORM_SQ) {
+        if !SCALED || n2 < nalgebra::convert(LARGE_NORM_SQ) {
             let root = (one + n2).sqrt();
             let u = one / root;
             return Self {
@@ -302,7 +319,18 @@ impl<T: RealField + Copy> Saturation<T> {
     /// Adds `u̇` for the rate `ẋ`.
     #[inline]
     pub(crate) fn with_rate(self, x: &Vector3<T>, x_dot: &Vector3<T>) -> Self {
-        let xd = if self.is_large() {
+        self.with_rate_in::<true>(x, x_dot)
+    }
+
+    /// [`Saturation::with_rate`] (`SCALED` as in [`Saturation::new_in`]).
+    #[inline]
+    pub(crate) fn with_rate_in<const SCALED: bool>(
+        self,
+        x: &Vector3<T>,
+        x_dot: &Vector3<T>,
+    ) -> Self {
+        debug_assert!(SCALED || !self.is_large());
+        let xd = if SCALED && self.is_large() {
             Self::scaled_dot(x, x_dot)
         } else {
             x.dot(x_dot)
@@ -343,10 +371,21 @@ impl<T: RealField + Copy> Saturation<T> {
         x_dot: &Vector3<T>,
         x_ddot: &Vector3<T>,
     ) -> ScalarJet<T> {
+        self.u_jet_in::<true>(x, x_dot, x_ddot)
+    }
+
+    /// [`Saturation::u_jet`] (`SCALED` as in [`Saturation::new_in`]).
+    #[inline]
+    pub(crate) fn u_jet_in<const SCALED: bool>(
+        &self,
+        x: &Vector3<T>,
+        x_dot: &Vector3<T>,
+        x_ddot: &Vector3<T>,
+    ) -> ScalarJet<T> {
         let one = T::one();
         let three = one + one + one;
         let u = self.u;
-        let u_ddot = if self.is_large() {
+        let u_ddot = if SCALED && self.is_large() {
             self.large_u_ddot(x, x_dot, x_ddot)
         } else {
             -(x_dot.norm_squared() + x.dot(x_ddot)) * self.u3

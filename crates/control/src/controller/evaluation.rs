@@ -9,9 +9,9 @@ use vtol_so3::{attitude_error_vector_unchecked, to_f64};
 use super::{Controller, LawOutput};
 use crate::error::ControlError;
 use crate::gains::{AttitudeGains, Gains};
-use crate::heading::{HeadingFrame, HeadingMode, HeadingState};
+use crate::heading::{HeadingFrame, HeadingMode, HeadingReference, HeadingState};
 use crate::intermediate::{IntermediateAttitude, min_norm};
-use crate::jet::Jet3;
+use crate::jet::{Jet3, Saturation};
 use crate::reference::TrackingReference;
 
 /// `E` counts as outside D when `1 + tr E ≤ √ε`: there `e_E` (17) and `Ψ` (19) are
@@ -40,6 +40,30 @@ pub(super) fn input_error<T: RealField + Copy>(
     } else {
         err
     }
+}
+
+/// `R_c` (5)–(7) with the hybrid heading's active candidate `active` (not `b1d`) in (6),
+/// from the jet of `F` (11), `‖F‖`, `b3c = F/‖F‖` and `b3cᵀḞ`. Out of line, taking
+/// values: an evaluation on the primary `b1d` never gets here, and a reference to the
+/// hot path's locals would make it keep them in memory.
+#[cold]
+#[inline(never)]
+fn candidate_attitude<T: RealField + Copy>(
+    f_jet: Jet3<T>,
+    f_norm: T,
+    b3c: Vector3<T>,
+    f_norm_dot: T,
+    reference: &TrackingReference<T>,
+    active: HeadingReference,
+) -> Result<IntermediateAttitude<T>, ControlError> {
+    let a_ff = reference.feedforward_jet();
+    let h = HeadingFrame::new(&reference.heading_jet(), &a_ff)?.candidate(active);
+    let rc =
+        IntermediateAttitude::from_axis_with(&f_jet, f_norm, b3c, f_norm_dot, &h, &a_ff, false)?;
+    Ok(IntermediateAttitude {
+        heading_fallback: true,
+        ..rc
+    })
 }
 
 /// The intermediates of one evaluation that the diagnostics report (see
@@ -82,13 +106,51 @@ impl<T: RealField + Copy> Controller<T> {
             .map_err(|err| input_error(state, reference, err))
     }
 
-    /// [`Controller::core`] without the input checks.
+    /// [`Controller::core`] without the input checks. σ (11) has a rescaled branch for
+    /// errors beyond `‖x‖ = 1e50` (`Saturation`); it is decided here once for both
+    /// errors, so that the ordinary evaluation carries no test of it (the same formulas
+    /// bit for bit) and the rescaled one is out of line.
     #[inline(always)]
     fn core_unchecked_inputs(
         &self,
         state: &VehicleState<T>,
         reference: &TrackingReference<T>,
         heading: HeadingState,
+    ) -> Result<Core<T>, ControlError> {
+        let e_p = state.position - reference.position;
+        let e_v = state.velocity - reference.velocity;
+        if Saturation::is_ordinary(&e_p) && Saturation::is_ordinary(&e_v) {
+            self.core_from_errors::<false>(state, reference, heading, e_p, e_v)
+        } else {
+            self.core_large_errors(state, reference, heading)
+        }
+    }
+
+    /// [`Controller::core_unchecked_inputs`] for an error beyond σ's ordinary branch (or
+    /// not finite).
+    #[cold]
+    #[inline(never)]
+    fn core_large_errors(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+        heading: HeadingState,
+    ) -> Result<Core<T>, ControlError> {
+        let e_p = state.position - reference.position;
+        let e_v = state.velocity - reference.velocity;
+        self.core_from_errors::<true>(state, reference, heading, e_p, e_v)
+    }
+
+    /// The law from `e_p = p − p_d`, `e_v = v − v_d`; `SCALED` as in
+    /// `Saturation::new_in` (false: both errors take σ's ordinary branch).
+    #[inline(always)]
+    fn core_from_errors<const SCALED: bool>(
+        &self,
+        state: &VehicleState<T>,
+        reference: &TrackingReference<T>,
+        heading: HeadingState,
+        e_p: Vector3<T>,
+        e_v: Vector3<T>,
     ) -> Result<Core<T>, ControlError> {
         let one = T::one();
         let m = self.params.mass();
@@ -100,9 +162,7 @@ impl<T: RealField + Copy> Controller<T> {
         let omega = state.angular_velocity;
 
         // (11), (12): F and f from the errors' values.
-        let e_p = state.position - reference.position;
-        let e_v = state.velocity - reference.velocity;
-        let (f_vec, sat_p, sat_v) = self.virtual_control_parts(&e_p, &e_v, &a_ff.value);
+        let (f_vec, sat_p, sat_v) = self.virtual_control_parts::<SCALED>(&e_p, &e_v, &a_ff.value);
         let f_norm = f_vec.norm();
         if !f_norm.is_finite() || f_norm <= min_norm::<T>() {
             return Err(ControlError::VanishingVirtualControl {
@@ -119,8 +179,8 @@ impl<T: RealField + Copy> Controller<T> {
         // F̈ = k1 ü_p e_p + (2 k1 u̇_p + k2 ü_v) e_v + (k1 u_p + 2 k2 u̇_v) ė_v + k2 u_v ë_v
         //     + ä_ff.
         let two = one + one;
-        let sat_p = sat_p.with_rate(&e_p, &e_v);
-        let sat_v = sat_v.with_rate(&e_v, &e_v_dot);
+        let sat_p = sat_p.with_rate_in::<SCALED>(&e_p, &e_v);
+        let sat_v = sat_v.with_rate_in::<SCALED>(&e_v, &e_v_dot);
         let (k1u_p, k2u_v) = (k1 * sat_p.u, k2 * sat_v.u);
         let f_dot = e_p * (k1 * sat_p.u_dot)
             + e_v * (k1u_p + k2 * sat_v.u_dot)
@@ -131,8 +191,8 @@ impl<T: RealField + Copy> Controller<T> {
         // R (ω × e3) with ω × e3 = (ω_y, −ω_x, 0): ω_y R e1 − ω_x R e2.
         let r_w_e3 = r.column(0) * omega.y - r.column(1) * omega.x;
         let e_v_ddot = a_ff.dot - b3 * f_norm_dot - r_w_e3 * f_norm;
-        let u_p = sat_p.u_jet(&e_p, &e_v, &e_v_dot);
-        let u_v = sat_v.u_jet(&e_v, &e_v_dot, &e_v_ddot);
+        let u_p = sat_p.u_jet_in::<SCALED>(&e_p, &e_v, &e_v_dot);
+        let u_v = sat_v.u_jet_in::<SCALED>(&e_v, &e_v_dot, &e_v_ddot);
         let f_ddot = e_p * (k1 * u_p.ddot)
             + e_v * (two * k1 * u_p.dot + k2 * u_v.ddot)
             + e_v_dot * (k1u_p + two * k2 * u_v.dot)
@@ -142,19 +202,25 @@ impl<T: RealField + Copy> Controller<T> {
         let normalized = f_jet.normalized_with(f_norm, b3c_value, f_norm_dot);
 
         // (5)–(7) and the closed-form ω_c, ω̇_c, with the heading of `self.heading`.
-        let (b1d, hybrid) = (reference.heading_jet(), self.heading != HeadingMode::Blend);
+        let hybrid = self.heading != HeadingMode::Blend;
         let rc = if hybrid && !heading.active.is_primary() {
-            let h = HeadingFrame::new(&b1d, &a_ff)?.candidate(heading.active);
-            let rc = IntermediateAttitude::from_axis_with(
-                &f_jet, f_norm, b3c_value, f_norm_dot, &h, &a_ff, false,
-            )?;
-            IntermediateAttitude {
-                heading_fallback: true,
-                ..rc
-            }
+            candidate_attitude(
+                f_jet,
+                f_norm,
+                b3c_value,
+                f_norm_dot,
+                reference,
+                heading.active,
+            )?
         } else {
             IntermediateAttitude::from_axis_with(
-                &f_jet, f_norm, b3c_value, f_norm_dot, &b1d, &a_ff, !hybrid,
+                &f_jet,
+                f_norm,
+                b3c_value,
+                f_norm_dot,
+                &reference.heading_jet(),
+                &a_ff,
+                !hybrid,
             )?
         };
 

@@ -294,21 +294,22 @@ impl<T: RealField + Copy> Controller<T> {
     ) -> Vector3<T> {
         let e_p = position - reference.position;
         let e_v = velocity - reference.velocity;
-        self.virtual_control_parts(&e_p, &e_v, &reference.feedforward)
+        self.virtual_control_parts::<true>(&e_p, &e_v, &reference.feedforward)
             .0
     }
 
     /// `F` (11) from `e_p`, `e_v` and `a_ff`, with the saturation factors of `e_p`, `e_v`
-    /// (reused by [`Controller::evaluate`] for `Ḟ`, `F̈`).
+    /// (reused by [`Controller::evaluate`] for `Ḟ`, `F̈`). `SCALED = false` when both
+    /// errors are known to take σ's ordinary branch (`Saturation::new_in`).
     #[inline]
-    fn virtual_control_parts(
+    fn virtual_control_parts<const SCALED: bool>(
         &self,
         e_p: &Vector3<T>,
         e_v: &Vector3<T>,
         a_ff: &Vector3<T>,
     ) -> (Vector3<T>, Saturation<T>, Saturation<T>) {
-        let sat_p = Saturation::new(e_p);
-        let sat_v = Saturation::new(e_v);
+        let sat_p = Saturation::new_in::<SCALED>(e_p);
+        let sat_v = Saturation::new_in::<SCALED>(e_v);
         let f = e_p * (self.gains.k1 * sat_p.u) + e_v * (self.gains.k2 * sat_v.u) + a_ff;
         (f, sat_p, sat_v)
     }
