@@ -1,30 +1,37 @@
-//! Certifying Assumption 1 at every depth of a formation: each follower's guaranteed
-//! reference-thrust range, propagated down the graph, and per-level gains that keep it
-//! above Theorem 1's bound (erratum 9, docs/errata.md).
+//! Certifying Assumption 1 at every depth of a formation: a bound on how far each
+//! follower's reference thrust vector can stray from the leader's, propagated down the
+//! graph, and per-level gains that keep every follower's reference thrust above Theorem 1's
+//! bound (erratum 9, docs/errata.md "The thrust bound at depth").
 //!
 //! # The inequality
-//! Follower `i`'s reference thrust is `f_d^i = m‖a_ff^i‖`, `a_ff^i = Σ_j γ_ij (f_j/m) R_j e3`
-//! (32)–(33), and Theorem 1 needs `f_d^i ≥ f_min^i > m(k1 + k2)` (Assumption 1, bound (21)).
-//! A parent's commanded thrust is `f_j = m‖F_j‖` with `F_j = a_ff^j + k1 σ(e_p) + k2 σ(e_v)`
-//! (11), `‖σ‖ < 1`, so
-//! `f_j ∈ [f_d^j − m s_j, f_d^j + m s_j]`, `s_j = k1 + k2` of `j` (the leader publishes its
-//! own thrust, `f_0 ∈ [f_min, f_max]`), and its thrust axis `R_j e3` is within
-//! `φ_j ≤ ψ_j + asin(m s_j / f_d^j) + θ_E` of the leader's `ū = R_0 e3`, where `ψ_j` bounds
-//! the angle of `a_ff^j` from `ū`, `asin(m s_j / f_d^j)` the angle of `F_j` from `a_ff^j`
-//! and `θ_E` the attitude error `∠(R_j e3, b3c_j)` (at most the rotation angle of `E_j`;
-//! with exact kinematics Lemma 4 bounds it by `cos θ_E ≥ 2 e^{−2 V_R(0)/α1} − 1`, see
-//! [`attitude_bound_from_lyapunov`]). With `Σ_j γ_ij = 1` (30), projecting on `ū`:
+//! Follower `i`'s reference thrust vector is `m a_ff^i = Σ_j γ_ij T_j` (32)–(33), with
+//! `T_j = f_j R_j e3` what parent `j` applies and publishes (`T_0 = f_0 R_0 e3` for the
+//! leader, `f_0 ∈ [f_min, f_max]`), and Theorem 1 needs `m‖a_ff^i‖ ≥ f_min^i > m(k1 + k2)`
+//! (Assumption 1, bound (21)). A follower commands `F_j = a_ff^j + k1 σ(e_p) + k2 σ(e_v)`
+//! (11) with `‖σ‖ < 1`, thrust `f_j = m‖F_j‖` and `b3c_j = F_j/‖F_j‖` (5); its thrust axis
+//! `R_j e3` is within the attitude error `θ_j = ∠(R_j e3, b3c_j) ≤ θ_E` of `b3c_j`, so
 //!
-//! `f_d^i ≥ ūᵀ m a_ff^i ≥ Σ_j γ_ij f_j^lo cos φ_j =: f_lo^i` (for `φ_j ≤ 90°`; for
-//! `φ_j > 90°` the term is `f_j^hi cos φ_j < 0`), `f_d^i ≤ Σ_j γ_ij f_j^hi =: f_hi^i`,
-//! `‖m a_ff^i − ū ūᵀ m a_ff^i‖ ≤ Σ_j γ_ij f_j^hi sin φ_j =: b^i`, so
-//! `ψ_i ≤ atan(b^i / f_lo^i)`.
+//! `‖T_j − m a_ff^j‖ ≤ ‖m F_j − m a_ff^j‖ + f_j ‖R_j e3 − b3c_j‖ ≤ m s_j + c_E (m‖a_ff^j‖ + m s_j)`,
+//!
+//! `s_j = k1 + k2` of `j`, `c_E = 2 sin(θ_E/2)` (the chord of `θ_E`). With `Σ_j γ_ij = 1`
+//! (30) every path from the leader carries the same `T_0`, so `m a_ff^i = T_0 + D_i` with
+//!
+//! `‖D_i‖ ≤ Δ_i := Σ_{j ≥ 1} γ_ij (Δ_j + m s_j + c_E (f_max + Δ_j + m s_j))` (`Δ` of the
+//! leader's term 0),
+//!
+//! hence `f_lo^i := f_min − Δ_i ≤ m‖a_ff^i‖ ≤ f_max + Δ_i =: f_hi^i`, and the angle of
+//! `a_ff^i` from the leader's axis is at most `ψ_i = asin(Δ_i / f_min)`. The losses add up
+//! along the graph instead of compounding through angles: a level costs its parents'
+//! `m s (1 + c_E)` plus `c_E` of their thrust, no more.
 //!
 //! The certified margin of follower `i` is `f_lo^i − m s_i`: positive means Assumption 1
-//! holds for `i` with `f_min^i = f_lo^i` whatever the transients (within `θ_E`). Every level
-//! loses `m s` of thrust and a factor `cos φ`: with the paper's gains (`m s = 34.72 N`,
-//! `f_0 = 43.3 N`) only level 1 is certified. [`design_level_gains`] scales `k1, k2` per
-//! level so that each level keeps a fraction `κ` of its guaranteed thrust.
+//! holds for `i` with `f_min^i = f_lo^i` whenever every follower's attitude error stays
+//! within `θ_E` (with exact kinematics Lemma 4 bounds it from `V_R(0)`, see
+//! [`attitude_bound_from_lyapunov`]). With the paper's gains (`m s = 34.72 N`,
+//! `f_0 = 43.3 N`) only level 1 is certified: level 2 is left `43.3 − 34.72 = 8.58 N`.
+//! [`design_level_gains`] scales `k1, k2` per level so that every follower keeps a
+//! fraction `κ` of its guaranteed thrust. The bound assumes the messages of one instant
+//! (no delay, no zero-order hold) and no compensation term in (11).
 
 use vtol_control::Gains;
 
@@ -52,13 +59,19 @@ pub struct FollowerCertificate {
     pub node: usize,
     /// Its hierarchy level.
     pub level: usize,
-    /// `f_lo`: guaranteed lower bound of the reference thrust `m‖a_ff‖`, N.
+    /// `Δ`: bound on `‖m a_ff − T_0‖`, the reference thrust vector's distance from the
+    /// leader's, N.
+    pub deviation: f64,
+    /// `f_lo = f_min − Δ` (at least 0): guaranteed lower bound of the reference thrust
+    /// `m‖a_ff‖`, N.
     pub thrust_lower: f64,
-    /// `f_hi`: upper bound of the reference thrust, N.
+    /// `f_hi = f_max + Δ`: upper bound of the reference thrust, N.
     pub thrust_upper: f64,
-    /// `ψ`: bound on the angle of `a_ff` from the leader's thrust axis, rad.
+    /// `ψ = asin(Δ/f_min)`: bound on the angle of `a_ff` from the leader's thrust axis,
+    /// rad (`π` when `Δ ≥ f_min`).
     pub feedforward_tilt: f64,
-    /// `φ`: bound on the angle of the follower's own thrust axis from the leader's, rad.
+    /// `φ = ψ + asin(m(k1 + k2)/f_lo) + θ_E`: bound on the angle of the follower's own
+    /// thrust axis from the leader's, rad (at most `π`).
     pub axis_tilt: f64,
     /// `m (k1 + k2)` of this follower, N.
     pub bound: f64,
@@ -160,13 +173,21 @@ impl Certificate {
     /// (`vtol_follower::thrust_floor`) with lower bound `lower`, N: the floored
     /// reference satisfies `a'_ffᵀ R_vt e₃ ≥ lower/m`, hence `m‖a'_ff‖ ≥ lower` whatever
     /// the parents do, so every follower's guaranteed thrust is at least `lower` (and its
-    /// margin at least `lower − m(k1 + k2)`) at every depth.
+    /// margin at least `lower − m(k1 + k2)`) at every depth. Level 1 (the leader's
+    /// children, whose only parent is the leader) keeps its own bound when larger: there
+    /// `a_ff = (f_0/m) R_0 e3` and raising its component along `R_0 e3` only lengthens it.
+    /// Deeper, the floor changes the parents' transients and with them the deviation
+    /// bound, so only `lower` is claimed.
     pub fn with_thrust_floor(&self, lower: f64) -> Self {
         let followers = self
             .followers
             .iter()
             .map(|c| {
-                let thrust_lower = c.thrust_lower.max(lower);
+                let thrust_lower = if c.level == 1 {
+                    c.thrust_lower.max(lower)
+                } else {
+                    lower
+                };
                 FollowerCertificate {
                     thrust_lower,
                     margin: thrust_lower - c.bound,
@@ -194,43 +215,27 @@ impl Certificate {
     }
 }
 
-/// What follower `c` publishes to its children: the commanded thrust range
-/// `[f_lo − m s, f_hi + m s]` (bound (21)) and its thrust-axis tilt `φ`.
-fn published(c: &FollowerCertificate) -> (f64, f64, f64) {
-    (
-        (c.thrust_lower - c.bound).max(0.0),
-        c.thrust_upper + c.bound,
-        c.axis_tilt,
-    )
+/// `c_E = 2 sin(θ_E/2)`: `‖u − b‖` for unit vectors `u`, `b` at most `θ_E` apart.
+#[must_use]
+pub fn chord(theta_e: f64) -> f64 {
+    2.0 * (0.5 * theta_e).sin()
 }
 
-/// One follower's `(f_lo, f_hi, ψ, φ)` from its parents' published `(f^lo, f^hi, φ)` and
-/// `γ`, with its own `m(k1 + k2) = bound` and attitude-error bound `θ_E`: the inequality
-/// of the [module docs](self).
+/// How far the thrust vector `T_j = f_j R_j e3` that follower `j` publishes can be from
+/// the leader's `T_0`: `Δ_j + m s_j + c_E (f_max + Δ_j + m s_j)`, from its own deviation
+/// bound `Δ_j`, `m(k1 + k2) = bound`, the leader's largest thrust `f_max` and `θ_E` (the
+/// inequality of the [module docs](self)).
 #[must_use]
-pub fn propagate(
-    parents: &[(f64, f64, f64)],
-    gamma: &[f64],
-    bound: f64,
-    theta_e: f64,
-) -> (f64, f64, f64, f64) {
-    let half_pi = core::f64::consts::FRAC_PI_2;
-    let (mut along, mut upper, mut across) = (0.0, 0.0, 0.0);
-    for (&(lo, hi, phi), &g) in parents.iter().zip(gamma) {
-        let c = phi.cos();
-        along += g * if c >= 0.0 { lo * c } else { hi * c };
-        upper += g * hi;
-        across += g * hi * phi.min(half_pi).sin();
-    }
-    let lower = along.max(0.0);
-    let (psi, phi) = if lower > 0.0 {
-        let psi = across.atan2(lower);
-        let command = (bound / lower).min(1.0).asin();
-        (psi, (psi + command + theta_e).min(core::f64::consts::PI))
-    } else {
-        (core::f64::consts::PI, core::f64::consts::PI)
-    };
-    (lower, upper, psi, phi)
+pub fn published_deviation(deviation: f64, bound: f64, f_max: f64, theta_e: f64) -> f64 {
+    deviation + bound + chord(theta_e) * (f_max + deviation + bound)
+}
+
+/// `Δ_i = Σ_j γ_ij d_j`: the deviation bound of a follower whose parents publish thrust
+/// vectors within `d_j` of the leader's (`d = 0` for the leader itself), with weights
+/// `gamma` (30).
+#[must_use]
+pub fn propagate(parents: &[f64], gamma: &[f64]) -> f64 {
+    parents.iter().zip(gamma).map(|(d, g)| g * d).sum()
 }
 
 /// Certifies every follower of `graph` with the weights `gamma` (30) under `config`, in
@@ -252,13 +257,13 @@ pub fn propagate(
 /// let config = CertifyConfig {
 ///     mass: paper::MASS_KG,
 ///     leader_thrust: (43.3, 43.3),
-///     attitude_error: 0.1,
+///     attitude_error: 1f64.to_radians(),
 ///     gain_sum: vec![8.0, 8.0],
 /// };
 /// let c = certify(&graph, &gamma, &config)?;
 /// assert!(c.followers[0].margin > 0.0 && c.followers[2].margin < 0.0 && !c.certified());
 /// assert_eq!(c.warnings().len(), 1);
-/// let gains = design_level_gains(&graph, &gamma, &config, &paper::gains(), 0.2)?;
+/// let gains = design_level_gains(&graph, &gamma, &config, &paper::gains(), 0.5)?;
 /// let gain_sum = gains.iter().map(|g| g.k1 + g.k2).collect();
 /// let c = certify(&graph, &gamma, &CertifyConfig { gain_sum, ..config })?;
 /// assert!(c.certified() && c.min_margin() > 0.0);
@@ -277,7 +282,10 @@ pub fn certify(
         });
     }
     let (f_min, f_max) = config.leader_thrust;
-    let mut pubs = vec![(f_min, f_max, 0.0); graph.nodes()];
+    let theta_e = config.attitude_error;
+    let pi = core::f64::consts::PI;
+    // What each node publishes: its thrust vector's distance bound from the leader's.
+    let mut pubs = vec![0.0; graph.nodes()];
     let mut out = vec![None; graph.followers()];
     let mut inbox = Vec::new();
     for &i in graph.topological_order() {
@@ -288,19 +296,30 @@ pub fn certify(
         let bound = config.mass * config.gain_sum_at(level);
         inbox.clear();
         inbox.extend(graph.parents(i).iter().map(|&j| pubs[j]));
-        let (lower, upper, psi, phi) =
-            propagate(&inbox, gamma.row(i), bound, config.attitude_error);
+        let deviation = propagate(&inbox, gamma.row(i));
+        let lower = (f_min - deviation).max(0.0);
+        let psi = if deviation < f_min {
+            (deviation / f_min).asin()
+        } else {
+            pi
+        };
+        let phi = if lower > 0.0 {
+            (psi + (bound / lower).min(1.0).asin() + theta_e).min(pi)
+        } else {
+            pi
+        };
         let cert = FollowerCertificate {
             node: i,
             level,
+            deviation,
             thrust_lower: lower,
-            thrust_upper: upper,
+            thrust_upper: f_max + deviation,
             feedforward_tilt: psi,
             axis_tilt: phi,
             bound,
             margin: lower - bound,
         };
-        pubs[i] = published(&cert);
+        pubs[i] = published_deviation(deviation, bound, f_max, theta_e);
         out[i - 1] = Some(cert);
     }
     Ok(Certificate {
@@ -308,14 +327,31 @@ pub fn certify(
     })
 }
 
-/// Per-level gains that certify every follower: level by level, `k1 + k2` is the smaller
-/// of the base gains' and `(1 − κ) f_lo/m` over the level's followers (with the gains of
-/// the levels above already chosen), so each keeps at least `κ f_lo` of margin; `k1 : k2`
-/// and `α1, α2` as in `base`. Index `ℓ` of the result is level `ℓ` (index 0 = `base`, the
-/// leader's entry, unused). `config.gain_sum` is ignored.
+/// Bisection steps of [`design_level_gains`]: the scale is found to `2⁻⁴⁸` of the base.
+const BISECTION_STEPS: usize = 48;
+
+/// True when every follower of `cert` keeps at least `keep` of a positive guaranteed
+/// thrust.
+fn keeps(cert: &Certificate, keep: f64) -> bool {
+    cert.followers
+        .iter()
+        .all(|c| c.thrust_lower > 0.0 && c.margin >= keep * c.thrust_lower)
+}
+
+/// Per-level gains that certify every follower with margin `f_lo − m(k1 + k2) ≥ κ f_lo`
+/// (`κ = keep`): first the largest common scale `t ≤ 1` of the base gains' `k1, k2` that
+/// does (bisection: every margin decreases with `t`), then, from the deepest level up, each
+/// level's own scale raised in `[t, 1]` as far as every follower still keeps `κ`. The
+/// first stage maximises the smallest gain (the deepest level is the binding one in a
+/// layered graph); the second gives a level whatever slack its descendants leave.
+/// `k1 : k2` and `α1, α2` are as in `base`. Index `ℓ` of the result is level `ℓ` (index
+/// 0 = `base`, the leader's entry, unused). `config.gain_sum` is ignored.
 ///
 /// # Errors
-/// As [`certify`], and [`CertifyError::InvalidParameter`] for `keep` outside `(0, 1)`.
+/// As [`certify`]; [`CertifyError::InvalidParameter`] for `keep` outside `(0, 1)` or base
+/// gains `k1 + k2` not finite and positive, and for `attitude_error` when the attitude
+/// losses alone (`c_E` of every level's thrust) leave some follower no guaranteed thrust
+/// at vanishing gains: then no positive gains certify it.
 pub fn design_level_gains(
     graph: &Graph,
     gamma: &EdgeWeights,
@@ -327,39 +363,74 @@ pub fn design_level_gains(
         return Err(bad("keep", keep, "must be in (0, 1)"));
     }
     let s_base = base.k1 + base.k2;
+    if !(s_base.is_finite() && s_base > 0.0) {
+        return Err(bad("gain_sum", s_base, "the base k1 + k2 must be finite and > 0"));
+    }
     let levels = graph.level_count().max(2);
     let mut cfg = config.clone();
-    cfg.gain_sum = vec![s_base; levels];
-    let mut gains = vec![*base; levels];
-    for (level, level_gains) in gains.iter_mut().enumerate().skip(1) {
-        let cert = certify(graph, gamma, &cfg)?;
-        let lo = cert
-            .followers
-            .iter()
-            .filter(|c| c.level == level)
-            .map(|c| c.thrust_lower)
-            .fold(f64::INFINITY, f64::min);
-        let s = if lo.is_finite() {
-            s_base.min((1.0 - keep) * lo / config.mass)
-        } else {
-            s_base
-        };
-        if s.is_nan() || s <= 0.0 {
+    let mut scales = vec![1.0; levels];
+    let feasible = |scales: &[f64], cfg: &mut CertifyConfig| {
+        cfg.gain_sum = scales.iter().map(|t| t * s_base).collect();
+        certify(graph, gamma, cfg).map(|c| keeps(&c, keep))
+    };
+    if !feasible(&scales, &mut cfg)? {
+        // The limit t → 0: only the attitude losses remain.
+        scales.fill(1e-12);
+        if !feasible(&scales, &mut cfg)? {
+            return Err(bad(
+                "attitude_error",
+                config.attitude_error,
+                "the attitude-error losses alone exhaust the leader's thrust: no positive gains certify every follower",
+            ));
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..BISECTION_STEPS {
+            let t = 0.5 * (lo + hi);
+            scales.fill(t);
+            if feasible(&scales, &mut cfg)? {
+                lo = t;
+            } else {
+                hi = t;
+            }
+        }
+        let common = lo;
+        scales.fill(common);
+        for level in (1..levels).rev() {
+            let (mut lo, mut hi) = (common, 1.0);
+            for _ in 0..BISECTION_STEPS {
+                let t = 0.5 * (lo + hi);
+                scales[level] = t;
+                if feasible(&scales, &mut cfg)? {
+                    lo = t;
+                } else {
+                    hi = t;
+                }
+            }
+            scales[level] = lo;
+        }
+        if common <= 0.0 || !feasible(&scales, &mut cfg)? {
             return Err(bad(
                 "keep",
                 keep,
-                "a level's guaranteed thrust vanished: no positive gains certify it",
+                "no positive per-level gains keep this fraction of every follower's guaranteed thrust",
             ));
         }
-        cfg.gain_sum[level] = s;
-        let scale = s / s_base;
-        *level_gains = Gains {
-            k1: base.k1 * scale,
-            k2: base.k2 * scale,
-            ..*base
-        };
     }
-    Ok(gains)
+    Ok(scales
+        .iter()
+        .enumerate()
+        .map(|(level, &t)| {
+            if level == 0 {
+                *base
+            } else {
+                Gains {
+                    k1: base.k1 * t,
+                    k2: base.k2 * t,
+                    ..*base
+                }
+            }
+        })
+        .collect())
 }
 
 /// `θ_E` from Lemma 4: with `V_R` non-increasing (exact kinematics), `Ψ ≤ V_R(0)/α1`, i.e.
@@ -382,4 +453,54 @@ pub fn attitude_bound_from_lyapunov(v_r0: f64, alpha1: f64) -> f64 {
     } else {
         core::f64::consts::PI
     }
+}
+
+/// Follower `i`'s gains (index `i − 1`) from per-level gains `level_gains` (index `ℓ` =
+/// level `ℓ`, as [`design_level_gains`] returns them; the last entry applies to deeper
+/// levels). Allocates the result.
+///
+/// # Example
+/// ```
+/// use vtol_control::Gains;
+/// use vtol_formation::{Edge, Graph};
+/// use vtol_formation::certify::follower_gains;
+///
+/// let graph = Graph::new(2, &[Edge::new(1, 0), Edge::new(2, 1)])?;
+/// let slow = Gains { k1: 1.0, k2: 0.6, ..Gains::paper() };
+/// let g = follower_gains(&graph, &[Gains::paper(), Gains::paper(), slow]);
+/// assert_eq!(g, vec![Gains::paper(), slow]);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[must_use]
+pub fn follower_gains(graph: &Graph, level_gains: &[Gains<f64>]) -> Vec<Gains<f64>> {
+    let last = level_gains.len().saturating_sub(1);
+    (1..=graph.followers())
+        .filter_map(|i| {
+            let level = graph.level(i).unwrap_or(1);
+            level_gains.get(level.min(last)).copied()
+        })
+        .collect()
+}
+
+/// The attitude error the certificate bounds by `θ_E`: `∠(R e3, b3c)`, the angle between
+/// the thrust axis and its command, from the attitude error `E = R_cᵀR` (17) (with
+/// `b3c = R_c e3`, it is the angle of `E e3` from `e3`; at most the rotation angle of
+/// `E`, blind to the heading). `atan2` form: exact near 0.
+///
+/// # Example
+/// ```
+/// use vtol_formation::certify::thrust_axis_error;
+/// use vtol_so3::{Rotation3, Vector3};
+///
+/// // A pure heading error leaves the thrust axis on its command.
+/// let yaw = Rotation3::from_axis_angle(&Vector3::z_axis(), 1.0);
+/// assert!(thrust_axis_error(&yaw) < 1e-15);
+/// let tilt = Rotation3::from_axis_angle(&Vector3::x_axis(), 0.25);
+/// assert!((thrust_axis_error(&(yaw * tilt)) - 0.25).abs() < 1e-15);
+/// ```
+#[must_use]
+pub fn thrust_axis_error(e: &nalgebra::Rotation3<f64>) -> f64 {
+    let axis = e.matrix().column(2).into_owned();
+    let e3 = nalgebra::Vector3::z();
+    e3.cross(&axis).norm().atan2(e3.dot(&axis))
 }

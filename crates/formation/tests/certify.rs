@@ -1,18 +1,28 @@
-//! The thrust-bound certification (`vtol_formation::certify`): the propagation inequality
-//! checked against random parent thrusts and attitudes on random layered DAGs, the paper's
-//! gains not certified beyond level 1, and per-level gains that certify every follower.
+//! The thrust-bound certification (`vtol_formation::certify`): the deviation inequality
+//! checked against the control law's own formulas ((11), (5), (33)) with random
+//! saturations and attitude errors on random layered DAGs, the paper's gains not certified
+//! beyond level 1, per-level gains that certify every follower at depths 2–10, and the
+//! certificate against a simulated formation.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use vtol_control::Gains;
-use vtol_formation::certify::{CertifyConfig, design_level_gains, propagate};
-use vtol_formation::{LambdaConfig, certify, gamma_weights, lambda_weights, layered};
+use vtol_control::{Controller, Gains};
+use vtol_dynamics::VehicleState;
+use vtol_formation::certify::{
+    CertifyConfig, chord, design_level_gains, follower_gains, propagate, published_deviation,
+    thrust_axis_error,
+};
+use vtol_formation::weights::LambdaOverride;
+use vtol_formation::{
+    Formation, Graph, LambdaConfig, certify, flying_leader, gamma_weights, lambda_weights, layered,
+};
+use vtol_so3::exp;
 
 const M: f64 = 4.34;
-static DESIGNED: AtomicUsize = AtomicUsize::new(0);
-const DESIGN_CASES: u32 = 128;
+static SIMULATED: AtomicUsize = AtomicUsize::new(0);
+const SIM_CASES: u32 = 6;
 
 fn config(theta_e: f64, gain_sum: f64) -> CertifyConfig {
     CertifyConfig {
@@ -28,83 +38,127 @@ fn tilted(angle: f64, az: f64) -> Vector3<f64> {
     Vector3::new(angle.sin() * az.cos(), angle.sin() * az.sin(), angle.cos())
 }
 
+/// `u` rotated by `angle` towards the direction of azimuth `az` about it.
+fn turned(u: &Vector3<f64>, angle: f64, az: f64) -> Vector3<f64> {
+    let helper = if u.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let a = u.cross(&helper).normalize();
+    let b = u.cross(&a);
+    u * angle.cos() + (a * az.cos() + b * az.sin()) * angle.sin()
+}
+
+/// λ of every non-first edge of `graph`, cycling through `lambdas`.
+fn random_lambda(graph: &Graph, lambdas: &[f64]) -> LambdaConfig {
+    let mut overrides = Vec::new();
+    let mut k = 0;
+    for i in 1..=graph.followers() {
+        for &j in graph.parents(i).iter().skip(1) {
+            overrides.push(LambdaOverride {
+                child: i,
+                parent: j,
+                lambda: lambdas[k % lambdas.len()],
+            });
+            k += 1;
+        }
+    }
+    LambdaConfig {
+        overrides,
+        ..LambdaConfig::default()
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
-    /// Soundness of one propagation step on every follower of a random layered DAG: for
-    /// random parent thrusts `f_j ∈ [f^lo_j, f^hi_j]` and thrust axes within `φ_j` of the
-    /// leader's, `m‖Σ γ_ij (f_j/m) R_j e3‖` lies in `[f_lo, f_hi]` and its angle from the
-    /// leader's axis is at most `ψ` (relative 1e-12: sums of a few O(10) terms).
+    /// Soundness of the deviation inequality on every follower of a random layered DAG:
+    /// each follower commands `F = a_ff + k1 σ_p + k2 σ_v` with random `‖σ‖ < 1` (biased
+    /// towards 1, the worst case), thrust `m‖F‖` along an axis within a random
+    /// `θ ≤ θ_E` of `F/‖F‖`, and its children sum what it applies with `γ` (33); the
+    /// leader's thrust vector has any direction. Then `‖m a_ff − T_0‖ ≤ Δ`,
+    /// `m‖a_ff‖ ∈ [f_lo, f_hi]` and the angle from the leader's axis is at most `ψ`
+    /// (relative 1e-12: sums of a few dozen O(10) terms).
     #[test]
-    fn propagation_bounds_hold(
-        followers in 2usize..24,
+    fn deviation_bound_holds(
+        followers in 2usize..30,
         width in 1usize..4,
         seed in any::<u64>(),
-        lambda in 0.05..0.95f64,
+        lambdas in prop::collection::vec(0.05..0.95f64, 16),
         theta_e in 0.0..0.3f64,
-        gain_sum in 0.5..8.0f64,
-        draws in prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, 0.0..6.3f64), 64),
+        gain_sums in prop::collection::vec(0.05..8.0f64, 12),
+        leader_axis in (0.0..3.2f64, 0.0..6.3f64),
+        draws in prop::collection::vec(
+            ((0.0..1.0f64, 0.0..3.2f64, 0.0..6.3f64), (0.0..1.0f64, 0.0..3.2f64, 0.0..6.3f64), (0.0..1.0f64, 0.0..6.3f64)),
+            30,
+        ),
     ) {
         let graph = layered(followers, width, 3, seed).unwrap();
-        let gamma = gamma_weights(&lambda_weights(&graph, &LambdaConfig::new(lambda).unwrap()).unwrap());
-        let cert = certify(&graph, &gamma, &config(theta_e, gain_sum)).unwrap();
+        let gamma = gamma_weights(&lambda_weights(&graph, &random_lambda(&graph, &lambdas)).unwrap());
+        let mut cfg = config(theta_e, 1.0);
+        cfg.gain_sum = gain_sums.clone();
+        let cert = certify(&graph, &gamma, &cfg).unwrap();
         prop_assert_eq!(cert.followers.len(), followers);
-        // What each node publishes: the leader its thrust, a follower (21).
-        let published = |j: usize| -> (f64, f64, f64) {
-            if j == 0 {
-                (43.3, 43.3, 0.0)
-            } else {
-                let c = &cert.followers[j - 1];
-                ((c.thrust_lower - c.bound).max(0.0), c.thrust_upper + c.bound, c.axis_tilt)
-            }
-        };
+        let t0 = tilted(leader_axis.0, leader_axis.1) * 43.3;
+        let mut applied = vec![Vector3::zeros(); followers + 1];
+        applied[0] = t0;
         let mut checked = 0;
-        for c in &cert.followers {
-            let parents = graph.parents(c.node);
-            let g = gamma.row(c.node);
-            for (k, &(u, v, az)) in draws.iter().enumerate() {
-                let mut sum = Vector3::zeros();
-                for (p, (&j, &gj)) in parents.iter().zip(g).enumerate() {
-                    let (lo, hi, phi) = published(j);
-                    // Each parent gets its own draw (shifted through the list).
-                    let (u2, v2, az2) = draws[(k + 7 * p) % draws.len()];
-                    let f = lo + (hi - lo) * if p == 0 { u } else { u2 };
-                    let angle = phi * if p == 0 { v } else { v2 };
-                    sum += tilted(angle, if p == 0 { az } else { az2 }) * (gj * f);
-                }
-                let thrust = sum.norm();
-                prop_assert!(thrust >= c.thrust_lower * (1.0 - 1e-12) - 1e-12,
-                    "follower {}: {thrust} < {}", c.node, c.thrust_lower);
-                prop_assert!(thrust <= c.thrust_upper * (1.0 + 1e-12));
-                if c.thrust_lower > 0.0 {
-                    let angle = (sum.z / thrust).clamp(-1.0, 1.0).acos();
-                    prop_assert!(angle <= c.feedforward_tilt * (1.0 + 1e-12) + 1e-12);
-                }
-                checked += 1;
+        for &i in graph.topological_order() {
+            if i == 0 {
+                continue;
             }
+            let c = &cert.followers[i - 1];
+            let a_ff: Vector3<f64> = graph
+                .parents(i)
+                .iter()
+                .zip(gamma.row(i))
+                .map(|(&j, &g)| applied[j] * (g / M))
+                .sum();
+            let ma = a_ff * M;
+            let tol = 1e-12 * (1.0 + c.thrust_upper);
+            prop_assert!((ma - t0).norm() <= c.deviation + tol, "follower {i}: {} > {}", (ma - t0).norm(), c.deviation);
+            prop_assert!(ma.norm() >= c.thrust_lower - tol && ma.norm() <= c.thrust_upper + tol);
+            if c.deviation < 43.3 {
+                // atan2, not acos: acos(1 − ε) ≈ √(2ε) would read round-off as 1.5e-8 rad.
+                let angle = ma.cross(&t0).norm().atan2(ma.dot(&t0));
+                prop_assert!(angle <= c.feedforward_tilt + 1e-9, "{angle} > {}", c.feedforward_tilt);
+            }
+            // (11) with saturations of norm 1 − u³ (close to 1 mostly), k1 : k2 = 5 : 3.
+            let s = c.bound / M;
+            let ((u1, a1, z1), (u2, a2, z2), (v, az)) = draws[(i - 1) % draws.len()];
+            let sigma_p = tilted(a1, z1) * (1.0 - u1 * u1 * u1);
+            let sigma_v = tilted(a2, z2) * (1.0 - u2 * u2 * u2);
+            let f = a_ff + sigma_p * (0.625 * s) + sigma_v * (0.375 * s);
+            let thrust = M * f.norm();
+            let axis = turned(&f.normalize(), theta_e * (1.0 - v * v), az);
+            applied[i] = axis * thrust;
+            checked += 1;
         }
-        prop_assert!(checked >= followers * draws.len());
+        prop_assert_eq!(checked, followers);
     }
 
-    /// Per-level gains from `design_level_gains` certify every follower with margin at
-    /// least `κ f_lo`, never exceed the paper's, and keep `k1 : k2` and `α1, α2`.
+    /// The per-depth certified margin: on random layered DAGs of depth 2–10 and width
+    /// 2–3 with random λ, `θ_E ≤ 2°` and `κ ∈ [0.2, 0.8]`, `design_level_gains` always
+    /// finds gains (no case is skipped) that certify every follower with margin at least
+    /// `κ f_lo > 0`, never exceed the paper's, keep `k1 : k2` and `α1, α2`, and cannot be
+    /// raised: 0.1 % more on the deepest level below the paper's loses `κ` somewhere.
     #[test]
-    fn designed_gains_certify(
-        followers in 2usize..20,
-        width in 1usize..4,
+    fn designed_gains_certify_every_depth(
+        depth in 2usize..=10,
+        width in 2usize..=3,
         seed in any::<u64>(),
-        lambda in 0.05..0.95f64,
-        keep in 0.6..0.95f64,
+        lambdas in prop::collection::vec(0.2..0.8f64, 16),
+        theta_deg in 0.0..2.0f64,
+        keep in 0.2..0.8f64,
     ) {
-        let graph = layered(followers, width, 3, seed).unwrap();
-        let gamma = gamma_weights(&lambda_weights(&graph, &LambdaConfig::new(lambda).unwrap()).unwrap());
+        let graph = layered(depth * width, width, 3, seed).unwrap();
+        prop_assert_eq!(graph.level_count() - 1, depth);
+        let gamma = gamma_weights(&lambda_weights(&graph, &random_lambda(&graph, &lambdas)).unwrap());
         let base = Gains::paper();
-        let mut cfg = config(0.05, base.k1 + base.k2);
-        let Ok(gains) = design_level_gains(&graph, &gamma, &cfg, &base, keep) else {
-            // Deep graphs can exhaust the tilt budget (cos φ ≤ 0): reported, not hidden.
-            return Ok(());
-        };
-        prop_assert_eq!(gains.len(), graph.level_count().max(2));
+        let mut cfg = config(theta_deg.to_radians(), base.k1 + base.k2);
+        let gains = design_level_gains(&graph, &gamma, &cfg, &base, keep).unwrap();
+        prop_assert_eq!(gains.len(), depth + 1);
         for g in &gains {
             prop_assert!(g.k1 <= base.k1 && g.k2 <= base.k2 && g.k1 > 0.0);
             prop_assert!((g.k1 / g.k2 - base.k1 / base.k2).abs() < 1e-12);
@@ -112,29 +166,109 @@ proptest! {
         }
         cfg.gain_sum = gains.iter().map(|g| g.k1 + g.k2).collect();
         let cert = certify(&graph, &gamma, &cfg).unwrap();
+        prop_assert_eq!(cert.followers.iter().map(|c| c.level).max(), Some(depth));
         for c in &cert.followers {
             prop_assert!(c.margin >= keep * c.thrust_lower * (1.0 - 1e-12) && c.margin > 0.0,
                 "follower {} level {}: margin {} of {}", c.node, c.level, c.margin, c.thrust_lower);
         }
         prop_assert!(cert.certified() && cert.warnings().is_empty());
-        DESIGNED.fetch_add(1, Ordering::Relaxed);
+        if cfg.gain_sum[depth] < 0.999 * (base.k1 + base.k2) {
+            cfg.gain_sum[depth] *= 1.001;
+            let raised = certify(&graph, &gamma, &cfg).unwrap();
+            prop_assert!(raised.followers.iter().any(|c| c.margin < keep * c.thrust_lower));
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(SIM_CASES))]
+
+    /// The certificate against the simulated formation (Section V-B's leader, exact
+    /// kinematics, RK4 at 1 ms, 0.5 s): depth 2–3, width 2–3, followers starting 1 m and
+    /// at most 2° from their slots at rest, each flying its level's designed gains
+    /// (`θ_E` = 20°, `κ` = 0.5). At every step at which every follower's thrust-axis
+    /// error `∠(R e3, b3c)` has stayed within `θ_E` so far (the certificate's hypothesis),
+    /// every reference thrust is at least the certified `f_lo`. Round-off 1e-9 N: norms of
+    /// sums of O(10) N.
+    #[test]
+    fn certificate_holds_in_simulation(
+        depth in 2usize..=3,
+        width in 2usize..=3,
+        seed in any::<u64>(),
+        lambdas in prop::collection::vec(0.2..0.8f64, 16),
+        errors in prop::collection::vec(((-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)), 9),
+    ) {
+        let n = depth * width;
+        let graph = layered(n, width, 3, seed).unwrap();
+        let lambda = random_lambda(&graph, &lambdas);
+        let gamma = gamma_weights(&lambda_weights(&graph, &lambda).unwrap());
+        let theta_e = 20f64.to_radians();
+        let base = Gains::paper();
+        let mut cfg = config(theta_e, 8.0);
+        let levels = design_level_gains(&graph, &gamma, &cfg, &base, 0.5).unwrap();
+        cfg.gain_sum = levels.iter().map(|g| g.k1 + g.k2).collect();
+        let cert = certify(&graph, &gamma, &cfg).unwrap();
+        prop_assert!(cert.certified());
+        let offsets: Vec<Vector3<f64>> = (0..n)
+            .map(|k| Vector3::new((k % width) as f64 * 8.0, (k / width) as f64 * 8.0, -10.0))
+            .collect();
+        let states = offsets
+            .iter()
+            .zip(&errors)
+            .map(|(d, (dp, axis))| {
+                let dp = Vector3::new(dp.0, dp.1, dp.2);
+                let axis = Vector3::new(axis.0, axis.1, axis.2);
+                let rot = exp(&(axis.normalize() * (axis.norm().min(1.0) * 2f64.to_radians())));
+                VehicleState::at_rest(d + dp.normalize(), rot)
+            })
+            .collect();
+        let mut config = flying_leader(graph.clone(), states, offsets);
+        config.lambda = lambda;
+        config.kinematics = vtol_formation::KinematicsMode::Exact;
+        let laws = follower_gains(&graph, &levels)
+            .into_iter()
+            .map(|g| Controller::new(config.params, g, config.f_min).unwrap())
+            .collect();
+        let mut f = Formation::with_follower_laws(config, laws, None).unwrap();
+        let mut within = true;
+        let mut held = 0;
+        for _ in 0..500 {
+            for i in 1..=n {
+                let out = f.output(i).unwrap().unwrap();
+                within &= thrust_axis_error(&out.diagnostics.attitude_error) <= theta_e;
+            }
+            if !within {
+                break;
+            }
+            for (c, vl) in cert.followers.iter().zip(f.virtual_leaders()) {
+                prop_assert!(M * vl.feedforward.norm() >= c.thrust_lower - 1e-9,
+                    "follower {}: {} < {}", c.node, M * vl.feedforward.norm(), c.thrust_lower);
+            }
+            held += 1;
+            f.step(1e-3).unwrap();
+        }
+        if held == 500 {
+            SIMULATED.fetch_add(1, Ordering::Relaxed);
+        }
     }
 }
 
 #[test]
-fn designed_gains_kept_enough_cases() {
-    designed_gains_certify();
-    let kept = DESIGNED.load(Ordering::Relaxed);
-    // Only graphs whose tilt budget runs out are skipped; at least half must be designed.
+fn simulated_runs_kept_enough_cases() {
+    certificate_holds_in_simulation();
+    let kept = SIMULATED.load(Ordering::Relaxed);
+    // Starting 2° from the slot, the attitude errors stay well inside 20° over 0.5 s; a
+    // case counts only when the hypothesis held at every step. At least half must.
     assert!(
-        kept >= DESIGN_CASES as usize / 2,
-        "designed {kept} of {DESIGN_CASES}"
+        kept >= SIM_CASES as usize / 2,
+        "hypothesis held over the whole window in {kept} of {SIM_CASES}"
     );
 }
 
 /// With the paper's gains (`m(k1+k2) = 34.72 N`, `f0 = 43.3 N`) level 1 is certified
-/// (margin `43.3 − 34.72 = 8.58 N`, the leader's axis is the reference), level 2 is not:
-/// its parents publish at least `8.58 N`, below `34.72 N`. The warnings name the followers.
+/// (margin `43.3 − 34.72 = 8.58 N`, the leader's thrust is the reference), level 2 is not:
+/// its parents' thrust vectors may stray `34.72 N` from the leader's, leaving `8.58 N`.
+/// The warnings name the followers.
 #[test]
 fn paper_gains_certify_level_one_only() {
     let graph = layered(6, 2, 1, 1).unwrap();
@@ -157,7 +291,8 @@ fn paper_gains_certify_level_one_only() {
     assert!(warnings[0].contains("not certified") && warnings[0].contains("34.720"));
 }
 
-/// Validation: bad parameters are refused with the field named.
+/// Validation: bad parameters are refused with the field named; a `θ_E` whose losses
+/// alone exhaust the leader's thrust is refused by the design, naming `attitude_error`.
 #[test]
 fn bad_parameters_are_named() {
     let graph = layered(3, 1, 3, 0).unwrap();
@@ -170,14 +305,24 @@ fn bad_parameters_are_named() {
     cfg.gain_sum = vec![8.0];
     let err = certify(&graph, &gamma, &cfg).unwrap_err().to_string();
     assert!(err.contains("gain_sum"), "{err}");
-    // One step of the inequality by hand: two parents at 10 N and 20 N, 0° and 60°, γ = ½.
-    let (lo, hi, psi, _) = propagate(
-        &[(10.0, 10.0, 0.0), (20.0, 20.0, 60f64.to_radians())],
-        &[0.5, 0.5],
-        1.0,
-        0.0,
-    );
-    assert!((lo - (5.0 + 10.0 * 0.5)).abs() < 1e-12);
-    assert!((hi - 15.0).abs() < 1e-12);
-    assert!((psi - (10.0 * 3f64.sqrt() / 2.0).atan2(10.0)).abs() < 1e-12);
+    let err = design_level_gains(&graph, &gamma, &config(0.0, 8.0), &Gains::paper(), 1.0)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("keep"), "{err}");
+    // A chain of 3 at θ_E = 90°: c_E = √2, level 2 already loses √2 · 43.3 N > 43.3 N.
+    let err = design_level_gains(
+        &graph,
+        &gamma,
+        &config(std::f64::consts::FRAC_PI_2, 8.0),
+        &Gains::paper(),
+        0.5,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("attitude_error"), "{err}");
+    // One step of the inequality by hand: parents within 10 N and 20 N, γ = ½ each.
+    assert!((propagate(&[10.0, 20.0], &[0.5, 0.5]) - 15.0).abs() < 1e-12);
+    // Δ = 5, m s = 2, f_max = 40, θ_E = 60° (chord 1): 5 + 2 + (40 + 5 + 2).
+    assert!((chord(60f64.to_radians()) - 1.0).abs() < 1e-12);
+    assert!((published_deviation(5.0, 2.0, 40.0, 60f64.to_radians()) - 54.0).abs() < 1e-12);
 }

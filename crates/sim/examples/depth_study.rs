@@ -1,53 +1,132 @@
 //! The thrust bound at depth: layered DAGs of depth 2…10 (width 2 and 3, random λ,
-//! initial errors up to 40 m and 90°, RK4 at 1 ms, 180 s), each flown without and with the
-//! inherited-thrust floor (`vtol_follower::thrust_floor`, the scenario default `auto`:
-//! lower = m(k1 + k2) + (f_min − m(k1 + k2))/4, upper = f_min), both with the hybrid heading.
+//! initial errors up to 40 m and 90°, RK4 at 1 ms, 180 s, the hybrid heading), each
+//! flown in four arms:
 //!
-//! Per run: the certified thrust margin (`vtol_formation::certify` with θ_E = 90°, then
-//! `Certificate::with_thrust_floor` for the floored run), the observed one
-//! (`min_{i,t} m‖a_ff‖ − m(k1 + k2)`, from the recorded virtual leaders at every step) and
-//! the convergence time (every follower within 0.1 m of its reference from then on).
+//! - `paper`: the paper's gains at every level, (33) as printed (no floor);
+//! - `floor`: the paper's gains with the inherited-thrust floor (`vtol_follower::thrust_floor`,
+//!   the scenario default `auto`: lower = m(k1 + k2) + (f_min − m(k1 + k2))/4, upper = f_min);
+//! - `certified`: per-level gains from `vtol_formation::certify::design_level_gains`
+//!   (κ = 0.5, θ_E = 1°, the scenario defaults of `simulation.level_gains = "certified"`)
+//!   with the floor `auto` (its band from the largest level gains), as the scenario key
+//!   flies them;
+//! - `certified_no_floor`: the same gains, (33) as printed: the certificate alone.
+//!
+//! Per run: the certified thrust margin (`min_i f_lo^i − m(k1 + k2)_i`; θ_E = 1° for the
+//! certified arms, 90° for the paper's gains, then `Certificate::with_thrust_floor` with a
+//! floor), the observed one (`min_{i,t} m‖a_ff^i‖ − m(k1 + k2)_i`, from the recorded virtual
+//! leaders at every step, each follower against its own gains), for the certified arms the
+//! attitude-error hypothesis (the last time some follower's thrust-axis error
+//! `∠(R_i e3, b3c_i)` exceeded θ_E, and the observed margin from then on, which the certificate bounds), and the
+//! convergence time (every follower within 0.1 m of its reference from then on).
 //! Prints a Markdown table and writes `docs/figures/depth_study.{png,svg}` (or the folder
 //! given).
 //!
-//! `cargo run --release -p vtol-sim --example depth_study -- [out_dir] [seconds] [seed] [depths] [widths]`
-//! (`depths`, `widths`: comma-separated lists, default `2,3,…,10` and `2,3`)
+//! `cargo run --release -p vtol-sim --example depth_study -- [out_dir] [seconds] [seed] [depths] [widths] [arms]`
+//! (`depths`, `widths`, `arms`: comma-separated lists, default `2,3,…,10`, `2,3` and all
+//! four arms)
 
 use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 use plotters::prelude::*;
 use rayon::prelude::*;
-use vtol_control::{Controller, HeadingMode, HybridHeading};
+use vtol_control::{Controller, Gains, HeadingMode, HybridHeading};
 use vtol_dynamics::VehicleState;
-use vtol_formation::certify::CertifyConfig;
+use vtol_formation::certify::{
+    CertifyConfig, design_level_gains, follower_gains, thrust_axis_error,
+};
 use vtol_formation::weights::LambdaOverride;
 use vtol_formation::{
     Formation, LambdaConfig, ThrustFloor, certify, flying_leader, gamma_weights, lambda_weights,
     layered,
 };
+use vtol_sim::scenario::level_gains::{DEFAULT_ATTITUDE_ERROR_DEG, DEFAULT_KEEP};
 use vtol_sim::sweep::sample::SampleRng;
+
+/// How a run's followers fly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Arm {
+    Paper,
+    Floor,
+    Certified,
+    CertifiedNoFloor,
+}
+
+impl Arm {
+    const ALL: [Arm; 4] = [
+        Arm::Paper,
+        Arm::Floor,
+        Arm::Certified,
+        Arm::CertifiedNoFloor,
+    ];
+
+    fn name(self) -> &'static str {
+        match self {
+            Arm::Paper => "paper",
+            Arm::Floor => "floor",
+            Arm::Certified => "certified",
+            Arm::CertifiedNoFloor => "certified_no_floor",
+        }
+    }
+
+    fn label(self) -> &'static str {
+        match self {
+            Arm::Paper => "paper gains, (33), no floor",
+            Arm::Floor => "paper gains + floor (auto)",
+            Arm::Certified => "certified gains + floor (auto)",
+            Arm::CertifiedNoFloor => "certified gains, no floor",
+        }
+    }
+
+    fn certified(self) -> bool {
+        matches!(self, Arm::Certified | Arm::CertifiedNoFloor)
+    }
+
+    fn floor(self) -> bool {
+        matches!(self, Arm::Floor | Arm::Certified)
+    }
+
+    fn color(self) -> RGBColor {
+        match self {
+            Arm::Paper => RED,
+            Arm::Floor => BLUE,
+            Arm::Certified => RGBColor(0, 150, 0),
+            Arm::CertifiedNoFloor => RGBColor(200, 120, 0),
+        }
+    }
+}
 
 /// One run's numbers.
 #[derive(Debug, Clone)]
 struct Row {
     depth: usize,
     width: usize,
-    floor: bool,
+    arm: Arm,
+    /// `k1 + k2` of the deepest level.
+    deepest_gain_sum: f64,
     certified: f64,
     observed: f64,
+    /// Last time some follower's thrust-axis error exceeded θ_E (certified arms), s.
+    last_outside_theta_s: Option<f64>,
+    /// The observed margin from then on (the certificate's claim), N.
+    observed_within: f64,
+    max_attitude_error_deg: f64,
     converged_s: Option<f64>,
     error: Option<String>,
 }
 
-fn run(depth: usize, width: usize, seed: u64, floor: bool, seconds: f64) -> Row {
+fn run(depth: usize, width: usize, seed: u64, arm: Arm, seconds: f64) -> Row {
     let n = depth * width;
     let mut row = Row {
         depth,
         width,
-        floor,
+        arm,
+        deepest_gain_sum: f64::NAN,
         certified: f64::NAN,
         observed: f64::INFINITY,
+        last_outside_theta_s: None,
+        observed_within: f64::INFINITY,
+        max_attitude_error_deg: 0.0,
         converged_s: None,
         error: None,
     };
@@ -90,42 +169,74 @@ fn run(depth: usize, width: usize, seed: u64, floor: bool, seconds: f64) -> Row 
     let mut config = flying_leader(graph.clone(), states, offsets.clone());
     config.lambda = lambda.clone();
     let m = config.params.mass();
-    let bound = m * (config.gains.k1 + config.gains.k2);
-    let lower = bound + 0.25 * (config.f_min - bound);
-    if floor {
+    let gamma = match lambda_weights(&graph, &lambda) {
+        Ok(w) => gamma_weights(&w),
+        Err(e) => {
+            row.error = Some(e.to_string());
+            return row;
+        }
+    };
+    let theta_e = if arm.certified() {
+        DEFAULT_ATTITUDE_ERROR_DEG.to_radians()
+    } else {
+        std::f64::consts::FRAC_PI_2
+    };
+    let base = config.gains;
+    let mut cfg = CertifyConfig {
+        mass: m,
+        leader_thrust: (43.3, 43.3),
+        attitude_error: theta_e,
+        gain_sum: vec![base.k1 + base.k2; 2],
+    };
+    let levels: Vec<Gains<f64>> = if arm.certified() {
+        match design_level_gains(&graph, &gamma, &cfg, &base, DEFAULT_KEEP) {
+            Ok(g) => g,
+            Err(e) => {
+                row.error = Some(e.to_string());
+                return row;
+            }
+        }
+    } else {
+        vec![base; depth + 1]
+    };
+    cfg.gain_sum = levels.iter().map(|g| g.k1 + g.k2).collect();
+    row.deepest_gain_sum = cfg.gain_sum[depth];
+    let gains = follower_gains(&graph, &levels);
+    let bands: Vec<f64> = gains.iter().map(|g| m * (g.k1 + g.k2)).collect();
+    let widest = bands.iter().copied().fold(0.0, f64::max);
+    let lower = widest + 0.25 * (config.f_min - widest);
+    if arm.floor() {
         config.thrust_floor = Some(ThrustFloor {
             lower,
             upper: config.f_min,
         });
     }
-    let cert = lambda_weights(&graph, &lambda)
-        .map(|w| gamma_weights(&w))
-        .map_err(|e| e.to_string())
-        .and_then(|gamma| {
-            let cfg = CertifyConfig {
-                mass: m,
-                leader_thrust: (43.3, 43.3),
-                attitude_error: std::f64::consts::FRAC_PI_2,
-                gain_sum: vec![config.gains.k1 + config.gains.k2; 2],
-            };
-            certify(&graph, &gamma, &cfg).map_err(|e| e.to_string())
-        });
-    match cert {
+    match certify(&graph, &gamma, &cfg) {
         Ok(c) => {
-            let c = if floor { c.with_thrust_floor(lower) } else { c };
+            let c = if arm.floor() {
+                c.with_thrust_floor(lower)
+            } else {
+                c
+            };
             row.certified = c.min_margin();
         }
         Err(e) => {
-            row.error = Some(e);
+            row.error = Some(e.to_string());
             return row;
         }
     }
-    let law = Controller::new(config.params, config.gains, config.f_min)
-        .and_then(|c| c.with_heading(HeadingMode::Hybrid(HybridHeading::default())));
-    let mut f = match law
-        .map_err(|e| e.to_string())
-        .and_then(|law| Formation::with_law(config, law, None).map_err(|e| e.to_string()))
-    {
+    let heading = HeadingMode::Hybrid(HybridHeading::default());
+    let laws: Result<Vec<Controller<f64>>, String> = gains
+        .iter()
+        .map(|&g| {
+            Controller::new(config.params, g, config.f_min)
+                .and_then(|c| c.with_heading(heading))
+                .map_err(|e| e.to_string())
+        })
+        .collect();
+    let mut f = match laws.and_then(|laws| {
+        Formation::with_follower_laws(config, laws, None).map_err(|e| e.to_string())
+    }) {
         Ok(f) => f,
         Err(e) => {
             row.error = Some(e);
@@ -136,8 +247,30 @@ fn run(depth: usize, width: usize, seed: u64, floor: bool, seconds: f64) -> Row 
     let steps = (seconds / dt).round() as usize;
     let mut last_out = 0.0;
     for k in 0..=steps {
-        for vl in f.virtual_leaders() {
-            row.observed = row.observed.min(m * vl.feedforward.norm() - bound);
+        let mut outside = false;
+        if arm.certified() {
+            for i in 1..=n {
+                match f.output(i) {
+                    Some(Ok(out)) => {
+                        let angle = thrust_axis_error(&out.diagnostics.attitude_error);
+                        row.max_attitude_error_deg =
+                            row.max_attitude_error_deg.max(angle.to_degrees());
+                        outside |= angle > theta_e;
+                    }
+                    _ => outside = true,
+                }
+            }
+        }
+        if outside {
+            row.last_outside_theta_s = Some(f.time());
+            row.observed_within = f64::INFINITY;
+        }
+        for (vl, band) in f.virtual_leaders().zip(&bands) {
+            let margin = m * vl.feedforward.norm() - band;
+            row.observed = row.observed.min(margin);
+            if !outside {
+                row.observed_within = row.observed_within.min(margin);
+            }
         }
         if k % 50 == 0 {
             let states = f.states();
@@ -182,33 +315,27 @@ where
 {
     root.fill(&WHITE).map_err(err)?;
     let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 / 2);
-    let series = |floor: bool, width: usize| -> Vec<&Row> {
+    let arms: Vec<Arm> = Arm::ALL
+        .into_iter()
+        .filter(|a| rows.iter().any(|r| r.arm == *a))
+        .collect();
+    let series = |arm: Arm, width: usize| -> Vec<&Row> {
         rows.iter()
-            .filter(|r| r.floor == floor && r.width == width)
+            .filter(|r| r.arm == arm && r.width == width)
             .collect()
     };
-    let style = |floor: bool, width: usize| {
-        let c = if floor { BLUE } else { RED };
+    let style = |arm: Arm, width: usize| {
+        let c = arm.color();
         if width == 2 {
             c.stroke_width(3)
         } else {
             c.mix(0.5).stroke_width(3)
         }
     };
-    let label = |floor: bool, width: usize| {
-        format!(
-            "width {width}, {}",
-            if floor {
-                "thrust floor (auto)"
-            } else {
-                "paper (33), no floor"
-            }
-        )
-    };
     {
         let mut chart = ChartBuilder::on(&top)
             .caption(
-                "Convergence time against graph depth (180 s = not converged)",
+                "Convergence time against graph depth (180 s = not converged or failed)",
                 ("sans-serif", 30),
             )
             .margin(20)
@@ -223,17 +350,20 @@ where
             .label_style(("sans-serif", 20))
             .draw()
             .map_err(err)?;
-        for floor in [false, true] {
+        for &arm in &arms {
             for width in [2, 3] {
-                let pts: Vec<(f64, f64)> = series(floor, width)
+                let pts: Vec<(f64, f64)> = series(arm, width)
                     .iter()
                     .map(|r| (r.depth as f64, r.converged_s.unwrap_or(seconds)))
                     .collect();
-                let st = style(floor, width);
+                if pts.is_empty() {
+                    continue;
+                }
+                let st = style(arm, width);
                 chart
                     .draw_series(LineSeries::new(pts.clone(), st))
                     .map_err(err)?
-                    .label(label(floor, width))
+                    .label(format!("width {width}, {}", arm.label()))
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], st));
                 chart
                     .draw_series(pts.iter().map(|&p| Circle::new(p, 5, st.filled())))
@@ -242,17 +372,21 @@ where
         }
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
-            .label_font(("sans-serif", 20))
+            .label_font(("sans-serif", 18))
             .draw()
             .map_err(err)?;
     }
+    // The paper's gains are not certified beyond level 1 (−34.72 N at θ_E = 90°): the axis
+    // starts at −15 N so that the floors' and the certified gains' margins stay readable.
     let lo = rows
         .iter()
         .map(|r| r.observed.min(r.certified))
         .filter(|x| x.is_finite())
-        .fold(0.0f64, f64::min);
+        .fold(0.0f64, f64::min)
+        .max(-40.0);
     let hi = rows
         .iter()
         .map(|r| r.observed.max(r.certified))
@@ -260,8 +394,8 @@ where
         .fold(0.0f64, f64::max);
     let mut chart = ChartBuilder::on(&bottom)
         .caption(
-            "Thrust margin min m‖a_ff‖ − m(k1 + k2): observed (solid) and certified (dashed)",
-            ("sans-serif", 30),
+            "Thrust margin min m‖a_ff‖ − m(k1 + k2) of each follower's own gains: observed (solid), certified (dashed)",
+            ("sans-serif", 26),
         )
         .margin(20)
         .x_label_area_size(50)
@@ -281,13 +415,13 @@ where
             BLACK.stroke_width(1),
         ))
         .map_err(err)?;
-    for floor in [false, true] {
+    for &arm in &arms {
         for width in [2, 3] {
-            let st = style(floor, width);
-            let obs: Vec<(f64, f64)> = series(floor, width)
+            let st = style(arm, width);
+            let obs: Vec<(f64, f64)> = series(arm, width)
                 .iter()
                 .filter(|r| r.observed.is_finite())
-                .map(|r| (r.depth as f64, r.observed))
+                .map(|r| (r.depth as f64, r.observed.max(lo - 2.0)))
                 .collect();
             chart
                 .draw_series(LineSeries::new(obs.clone(), st))
@@ -295,7 +429,7 @@ where
             chart
                 .draw_series(obs.iter().map(|&p| Circle::new(p, 5, st.filled())))
                 .map_err(err)?;
-            let cert: Vec<(f64, f64)> = series(floor, width)
+            let cert: Vec<(f64, f64)> = series(arm, width)
                 .iter()
                 .filter(|r| r.certified.is_finite())
                 .map(|r| (r.depth as f64, r.certified.max(lo - 2.0)))
@@ -308,57 +442,83 @@ where
     Ok(())
 }
 
+fn list<T: std::str::FromStr>(arg: Option<&String>, default: Vec<T>) -> Result<Vec<T>, String>
+where
+    T::Err: std::fmt::Display,
+{
+    match arg {
+        Some(list) => list
+            .split(',')
+            .map(|d| d.parse().map_err(err))
+            .collect::<Result<_, _>>(),
+        None => Ok(default),
+    }
+}
+
 fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().collect();
     let out = PathBuf::from(args.get(1).map_or("docs/figures", String::as_str));
     let seconds: f64 = args.get(2).map_or(Ok(180.0), |s| s.parse()).map_err(err)?;
     let seed: u64 = args.get(3).map_or(Ok(1), |s| s.parse()).map_err(err)?;
-    let depths: Vec<usize> = match args.get(4) {
+    let depths: Vec<usize> = list(args.get(4), (2..=10).collect())?;
+    let widths: Vec<usize> = list(args.get(5), vec![2, 3])?;
+    let arms: Vec<Arm> = match args.get(6) {
         Some(list) => list
             .split(',')
-            .map(|d| d.parse().map_err(err))
+            .map(|a| {
+                Arm::ALL
+                    .into_iter()
+                    .find(|x| x.name() == a)
+                    .ok_or_else(|| format!("unknown arm {a:?} (paper, floor, certified, certified_no_floor)"))
+            })
             .collect::<Result<_, _>>()?,
-        None => (2..=10).collect(),
+        None => Arm::ALL.to_vec(),
     };
-    let widths: Vec<usize> = match args.get(5) {
-        Some(list) => list
-            .split(',')
-            .map(|w| w.parse().map_err(err))
-            .collect::<Result<_, _>>()?,
-        None => vec![2, 3],
-    };
-    let jobs: Vec<(usize, usize, bool)> = depths
+    let jobs: Vec<(usize, usize, Arm)> = depths
         .iter()
         .flat_map(|&d| {
+            let arms = &arms;
             widths
                 .iter()
-                .flat_map(move |&w| [false, true].map(|fl| (d, w, fl)))
+                .flat_map(move |&w| arms.iter().map(move |&a| (d, w, a)))
         })
         .collect();
-    let rows: Vec<Row> = jobs
+    let mut rows: Vec<Row> = jobs
         .par_iter()
-        .map(|&(d, w, fl)| {
-            let r = run(d, w, seed, fl, seconds);
+        .map(|&(d, w, a)| {
+            let r = run(d, w, seed, a, seconds);
             // Each run as it finishes (stderr): a long study shows its progress.
             eprintln!("{r:?}");
             r
         })
         .collect();
+    rows.sort_by_key(|r| (r.depth, r.width, Arm::ALL.iter().position(|a| *a == r.arm)));
     println!(
-        "| depth | width | floor | certified margin (N) | observed margin (N) | converged at (s) |"
+        "| depth | width | arm | deepest k1+k2 | certified margin (N) | observed margin (N) | max ∠(Re3, b3c) (°) | last > θ_E (s) | observed margin after (N) | converged at (s) |"
     );
-    println!("|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for r in &rows {
         let conv = match (&r.error, r.converged_s) {
             (Some(e), _) => format!("failed: {e}"),
             (None, Some(t)) => format!("{t:.2}"),
             (None, None) => "not within the horizon".into(),
         };
+        let (angle, last, within) = if r.arm.certified() {
+            (
+                format!("{:.1}", r.max_attitude_error_deg),
+                r.last_outside_theta_s
+                    .map_or("never".to_string(), |t| format!("{t:.2}")),
+                format!("{:.2}", r.observed_within),
+            )
+        } else {
+            ("–".into(), "–".into(), "–".into())
+        };
         println!(
-            "| {} | {} | {} | {:.2} | {:.2} | {conv} |",
+            "| {} | {} | {} | {:.3} | {:.2} | {:.2} | {angle} | {last} | {within} | {conv} |",
             r.depth,
             r.width,
-            if r.floor { "auto" } else { "off" },
+            r.arm.name(),
+            r.deepest_gain_sum,
             r.certified,
             r.observed
         );

@@ -4,7 +4,7 @@
 //! fly the paper's law is built by [`crate::setup::build`] as before (the same formation
 //! type and numbers).
 
-use vtol_control::{AnyLaw, AnyOutput, Controller, Gains, LeeController};
+use vtol_control::{AnyLaw, AnyOutput, Controller, LeeController};
 use vtol_formation::{Formation, FormationError};
 
 use crate::error::ScenarioError;
@@ -14,22 +14,18 @@ use crate::setup::{
     DOMAIN_MARGIN, build_error, check_first_step, config_with, first_step_error, follower_states,
 };
 
-/// The laws of the scenario's followers, in order (the paper's checked against Theorem 1
-/// by `Controller::new`, errors mapped to the `gains` fields as for [`crate::setup::build`]).
+/// The laws of the scenario's followers, in order (the paper's with the follower's own
+/// gains, `Scenario::follower_gains`, checked against Theorem 1 by `Controller::new`,
+/// errors mapped to the `gains` fields as for [`crate::setup::build`]).
 pub fn follower_laws(s: &Scenario) -> Result<Vec<AnyLaw<f64>>, ScenarioError> {
     let params = s.vehicle.params()?;
-    let g = &s.gains;
-    let gains = Gains {
-        k1: g.k1,
-        k2: g.k2,
-        alpha1: g.alpha1,
-        alpha2: g.alpha2,
-    };
+    let f_min = s.gains.f_min_n;
     let (lee_gains, feedback) = s.lee_gains()?;
     s.follower_laws()
         .into_iter()
-        .map(|name| match name {
-            LawName::Peng2018 => Controller::new(params, gains, g.f_min_n)
+        .zip(s.follower_gains()?)
+        .map(|(name, gains)| match name {
+            LawName::Peng2018 => Controller::new(params, gains, f_min)
                 .map(AnyLaw::Peng)
                 .map_err(|e| build_error(FormationError::Controller(e))),
             LawName::Lee2010 => LeeController::new(params, lee_gains)

@@ -49,14 +49,15 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
 /// One log row per agent at the formation's current time, from the state snapshot taken
 /// at that time and the control outputs evaluated there. The diagnostics columns (`R_c`,
 /// `e_E`, `V_p`, `V_R`, heading state) are the recorded evaluation's
-/// ([`crate::row_diagnostics`]); the margin of (21) is `f − (f_d − band)`,
-/// `band = m(k1 + k2)`. Allocation-free. Fails only where the recorded output does.
+/// ([`crate::row_diagnostics`]); the margin of (21) is `f − (f_d − band)`, with
+/// `band = m(k1 + k2)` of the follower's own gains (`bands[i − 1]`, `band` for the
+/// leader's row). Allocation-free. Fails only where the recorded output does.
 fn record<L: TrackingLaw<f64> + Sync>(
     log: &mut Log,
     formation: &Formation<f64, L>,
     states: &[VehicleState<f64>],
     t: f64,
-    band: f64,
+    (band, bands): (f64, &[f64]),
 ) -> Result<(), RunError>
 where
     Formation<f64, L>: RecordedDiagnostics,
@@ -130,7 +131,7 @@ where
             e_e: arr(&diag.e_e),
             v_p: diag.v_p,
             v_r: diag.v_r,
-            thrust_margin: out.inputs.thrust - (f_d - band),
+            thrust_margin: out.inputs.thrust - (f_d - bands.get(i).copied().unwrap_or(band)),
             heading_reference,
             heading_switches: diag.heading.switches,
         });
@@ -196,6 +197,8 @@ where
     let mut snapshot: Vec<VehicleState<f64>> = formation.states().to_vec();
     let mut extrema = vec![StepExtrema::default(); formation.followers()];
     let band = s.vehicle.mass_kg * (s.gains.k1 + s.gains.k2);
+    // Each follower's own band (its level's gains when `simulation.level_gains` is certified).
+    let bands = s.follower_bands()?;
     let report_every = (steps / 100).max(1);
     // The certified thrust margin at every depth, from the formation at t0.
     let certificate = crate::certificate::certificate(s, &formation).ok();
@@ -214,7 +217,7 @@ where
             if k == steps {
                 // The states at t_N are final; keep the last recorded outputs for row N.
                 if log_now {
-                    record(&mut log, &formation, &snapshot, t, band)?;
+                    record(&mut log, &formation, &snapshot, t, (band, &bands))?;
                 }
                 break;
             }
@@ -224,7 +227,7 @@ where
             });
         }
         let f_d = formation.leader_inputs().thrust;
-        for (x, out) in extrema.iter_mut().zip(formation.law_outputs()) {
+        for ((x, out), &band) in extrema.iter_mut().zip(formation.law_outputs()).zip(&bands) {
             x.update(
                 t,
                 out.inputs.thrust,
@@ -234,12 +237,12 @@ where
                 band,
             );
         }
-        for (x, vl) in extrema.iter_mut().zip(formation.virtual_leaders()) {
+        for ((x, vl), &band) in extrema.iter_mut().zip(formation.virtual_leaders()).zip(&bands) {
             let margin = s.vehicle.mass_kg * vl.feedforward.norm() - band;
             x.min_reference_margin = x.min_reference_margin.min(margin);
         }
         if log_now {
-            record(&mut log, &formation, &snapshot, t, band)?;
+            record(&mut log, &formation, &snapshot, t, (band, &bands))?;
         }
         if k % report_every == 0 {
             let p = Progress {

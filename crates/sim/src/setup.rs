@@ -2,7 +2,8 @@
 //! the formation's configuration (Algorithm 1's inputs), the leader's input schedule, and
 //! the checks that need the built formation — Theorem 1's gains (by
 //! `vtol_control::Controller::new`, mapped back to the `gains` fields) and Lemma 4's
-//! domain `D` for every initial attitude error.
+//! domain `D` for every initial attitude error. With `simulation.level_gains = "certified"`
+//! each follower flies its level's gains ([`formation_with_gains`]).
 
 use crate::scenario::check::check_first_rotation;
 use nalgebra::Vector3;
@@ -121,17 +122,10 @@ pub(crate) fn config_with(
     let (graph, lambda) = s.graph()?;
     let leader = s.leader.initial_state()?;
     let offsets = s.followers.iter().map(Follower::offset).collect();
-    let g = &s.gains;
-    let gains = Gains {
-        k1: g.k1,
-        k2: g.k2,
-        alpha1: g.alpha1,
-        alpha2: g.alpha2,
-    };
     let mut config = FormationConfig::new(
         params,
-        gains,
-        g.f_min_n,
+        s.gains.gains(),
+        s.gains.f_min_n,
         (leader, schedule(s)),
         graph,
         followers,
@@ -152,10 +146,8 @@ pub(crate) fn config_with(
         .map(FaultsSpec::config)
         .unwrap_or_default();
     scenario::trajectory::apply(s, &mut config)?;
-    config.thrust_floor =
-        s.simulation
-            .thrust_floor
-            .floor(s.vehicle.mass_kg, g.k1 + g.k2, g.f_min_n)?;
+    // The floor's band is the largest any follower flies (`[gains]` unless certified).
+    config.thrust_floor = s.thrust_floor()?;
     Ok(config)
 }
 
@@ -185,6 +177,30 @@ pub fn formation(
     Formation::with_law(config, law, None)
 }
 
+/// The formation of `config` with follower `i` flying the paper's controller with gains
+/// `gains[i − 1]` (the scenario's [`Scenario::follower_gains`]) and the heading `mode`:
+/// [`formation`] itself when every follower flies `config.gains` (shared gains, the
+/// paper's scheme), else `Formation::with_follower_laws` (certified per-level gains, each
+/// checked against Theorem 1 with `config.f_min` by `Controller::new`).
+pub fn formation_with_gains(
+    config: FormationConfig<f64>,
+    mode: HeadingMode<f64>,
+    gains: &[Gains<f64>],
+) -> Result<Formation<f64>, FormationError> {
+    if gains.iter().all(|g| *g == config.gains) {
+        return formation(config, mode);
+    }
+    let laws = gains
+        .iter()
+        .map(|&g| {
+            Controller::new(config.params, g, config.f_min)
+                .and_then(|c| c.with_heading(mode))
+                .map_err(FormationError::Controller)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Formation::with_follower_laws(config, laws, None)
+}
+
 /// Builds the formation of a (validated) scenario and checks the initial attitude errors
 /// against Lemma 4's domain `D` (with the margin [`DOMAIN_MARGIN`]).
 pub fn build(s: &Scenario) -> Result<Formation<f64>, ScenarioError> {
@@ -196,7 +212,9 @@ pub fn build_with(
     s: &Scenario,
     followers: Vec<VehicleState<f64>>,
 ) -> Result<Formation<f64>, ScenarioError> {
-    let formation = formation(config_with(s, followers)?, heading_mode(s)?).map_err(build_error)?;
+    let gains = s.follower_gains()?;
+    let formation = formation_with_gains(config_with(s, followers)?, heading_mode(s)?, &gains)
+        .map_err(build_error)?;
     check_domain(&formation)?;
     check_first_step(s, &formation)?;
     Ok(formation)

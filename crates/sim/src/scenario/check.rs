@@ -35,11 +35,6 @@ impl Scenario {
             self.simulation.heading,
             self.simulation.hybrid_heading.as_ref(),
         )?;
-        self.simulation.thrust_floor.floor(
-            self.vehicle.mass_kg,
-            self.gains.k1 + self.gains.k2,
-            self.gains.f_min_n,
-        )?;
         self.lee_gains()?;
         let dt = self.simulation.integrator.step_s;
         let leader = self.leader.initial_state()?;
@@ -91,6 +86,9 @@ impl Scenario {
             faults.validate(&graph)?;
         }
         self.validate_simulation()?;
+        // Per-level gains need the graph; the floor's band needs the gains.
+        self.level_gains()?;
+        self.thrust_floor()?;
         if let Some(sweep) = &self.sweep {
             sweep.validate()?;
         }

@@ -238,9 +238,10 @@ pub fn draw(
     }
     let (graph, _) = s.graph().map_err(|e| fail(e.to_string(), 0))?;
     let heading = setup::heading_mode(&s).map_err(|e| fail(e.to_string(), 0))?;
+    let gains = s.follower_gains().map_err(|e| fail(e.to_string(), 0))?;
     let build = |states: &[VehicleState<f64>]| {
         let config = setup::config_with(&s, states.to_vec()).map_err(|e| e.to_string())?;
-        Ok::<_, String>(setup::formation(config, heading))
+        Ok::<_, String>(setup::formation_with_gains(config, heading, &gains))
     };
 
     let mut draws = vec![0usize; n];
