@@ -364,7 +364,11 @@ pub fn design_level_gains(
     }
     let s_base = base.k1 + base.k2;
     if !(s_base.is_finite() && s_base > 0.0) {
-        return Err(bad("gain_sum", s_base, "the base k1 + k2 must be finite and > 0"));
+        return Err(bad(
+            "gain_sum",
+            s_base,
+            "the base k1 + k2 must be finite and > 0",
+        ));
     }
     let levels = graph.level_count().max(2);
     let mut cfg = config.clone();

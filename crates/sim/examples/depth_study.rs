@@ -111,6 +111,8 @@ struct Row {
     /// The observed margin from then on (the certificate's claim), N.
     observed_within: f64,
     max_attitude_error_deg: f64,
+    /// Largest position error of any follower at the end, m.
+    final_error_m: f64,
     converged_s: Option<f64>,
     error: Option<String>,
 }
@@ -127,6 +129,7 @@ fn run(depth: usize, width: usize, seed: u64, arm: Arm, seconds: f64) -> Row {
         last_outside_theta_s: None,
         observed_within: f64::INFINITY,
         max_attitude_error_deg: 0.0,
+        final_error_m: f64::NAN,
         converged_s: None,
         error: None,
     };
@@ -280,11 +283,16 @@ fn run(depth: usize, width: usize, seed: u64, arm: Arm, seconds: f64) -> Row {
             // 0.96 m by 180 s on depth 2, width 2, every follower alike: the leader speeds
             // up over the horizon).
             let lag = if k == 0 { 0.0 } else { dt };
-            let out = f.virtual_leaders().enumerate().any(|(i, vl)| {
-                let target = vl.position + vl.velocity * lag + offsets[i];
-                (states[i + 1].position - target).norm() >= 0.1
-            });
-            if out {
+            let worst = f
+                .virtual_leaders()
+                .enumerate()
+                .map(|(i, vl)| {
+                    let target = vl.position + vl.velocity * lag + offsets[i];
+                    (states[i + 1].position - target).norm()
+                })
+                .fold(0.0, f64::max);
+            row.final_error_m = worst;
+            if worst >= 0.1 {
                 last_out = f.time();
             }
         }
@@ -466,10 +474,9 @@ fn main() -> Result<(), String> {
         Some(list) => list
             .split(',')
             .map(|a| {
-                Arm::ALL
-                    .into_iter()
-                    .find(|x| x.name() == a)
-                    .ok_or_else(|| format!("unknown arm {a:?} (paper, floor, certified, certified_no_floor)"))
+                Arm::ALL.into_iter().find(|x| x.name() == a).ok_or_else(|| {
+                    format!("unknown arm {a:?} (paper, floor, certified, certified_no_floor)")
+                })
             })
             .collect::<Result<_, _>>()?,
         None => Arm::ALL.to_vec(),

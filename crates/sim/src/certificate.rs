@@ -56,10 +56,9 @@ impl CertificateReport {
         out.push(format!(
             "thrust certificate with theta_E = {:.3} deg{}",
             self.attitude_error.to_degrees(),
-            self.floor_lower
-                .map_or(String::new(), |l| format!(
-                    " and the inherited-thrust floor (lower {l:.3} N)"
-                ))
+            self.floor_lower.map_or(String::new(), |l| format!(
+                " and the inherited-thrust floor (lower {l:.3} N)"
+            ))
         ));
         for c in &self.certificate.followers {
             out.push(format!(

@@ -237,7 +237,11 @@ where
                 band,
             );
         }
-        for ((x, vl), &band) in extrema.iter_mut().zip(formation.virtual_leaders()).zip(&bands) {
+        for ((x, vl), &band) in extrema
+            .iter_mut()
+            .zip(formation.virtual_leaders())
+            .zip(&bands)
+        {
             let margin = s.vehicle.mass_kg * vl.feedforward.norm() - band;
             x.min_reference_margin = x.min_reference_margin.min(margin);
         }

@@ -15,8 +15,16 @@ fn vb(gains: &str, floor: &str, duration_s: f64) -> String {
     let key = "thrust_floor = \"off\"";
     assert!(PAPER_FORMATION.contains(key));
     PAPER_FORMATION
-        .replacen(key, &format!("thrust_floor = {floor}\nlevel_gains = {gains}"), 1)
-        .replacen("duration_s = 60.0", &format!("duration_s = {duration_s}"), 1)
+        .replacen(
+            key,
+            &format!("thrust_floor = {floor}\nlevel_gains = {gains}"),
+            1,
+        )
+        .replacen(
+            "duration_s = 60.0",
+            &format!("duration_s = {duration_s}"),
+            1,
+        )
 }
 
 fn invalid_path(text: &str) -> String {
@@ -36,7 +44,10 @@ fn keys_parse_and_write_back() {
         s.simulation.level_gains,
         LevelGainsSpec::Named(LevelGainsName::Certified)
     );
-    assert_eq!(Scenario::from_toml_str(&s.to_toml_string().unwrap()).unwrap(), s);
+    assert_eq!(
+        Scenario::from_toml_str(&s.to_toml_string().unwrap()).unwrap(),
+        s
+    );
     let s = Scenario::from_toml_str(&vb(
         "{ keep = 0.3, attitude_error_deg = 2.0 }",
         "\"off\"",
@@ -50,7 +61,10 @@ fn keys_parse_and_write_back() {
             attitude_error_deg: Some(2.0)
         })
     );
-    assert_eq!(Scenario::from_toml_str(&s.to_toml_string().unwrap()).unwrap(), s);
+    assert_eq!(
+        Scenario::from_toml_str(&s.to_toml_string().unwrap()).unwrap(),
+        s
+    );
     // The paper's file has none: shared, not written back.
     let paper = Scenario::from_toml_str(PAPER_FORMATION).unwrap();
     assert!(paper.simulation.level_gains.is_default());
@@ -88,8 +102,16 @@ fn certified_gains_are_per_level_and_certify() {
         assert!(c.margin >= 0.5 * c.thrust_lower * (1.0 - 1e-12), "{c:?}");
     }
     let lines = report.lines();
-    assert!(lines.iter().any(|l| l.starts_with("certified gains, level 2")), "{lines:?}");
-    assert!(lines.iter().any(|l| l.starts_with("follower 3 (level 2)")), "{lines:?}");
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("certified gains, level 2")),
+        "{lines:?}"
+    );
+    assert!(
+        lines.iter().any(|l| l.starts_with("follower 3 (level 2)")),
+        "{lines:?}"
+    );
     // V-B starts up to 60° off: Lemma 4 does not keep the errors within 1°, and says so.
     let w = report.warnings();
     assert!(w.iter().any(|w| w.contains("theta_E = 1.000 deg")), "{w:?}");
@@ -110,7 +132,11 @@ fn certified_run_with_floor_keeps_the_margin() {
         let o = f.observed_thrust_margin_n.unwrap();
         assert!(c > 0.0, "follower {}: certified {c}", f.id);
         // Round-off of a norm of O(10) N.
-        assert!(o >= c - 1e-9, "follower {}: observed {o} < certified {c}", f.id);
+        assert!(
+            o >= c - 1e-9,
+            "follower {}: observed {o} < certified {c}",
+            f.id
+        );
     }
 }
 

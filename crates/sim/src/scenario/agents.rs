@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 use vtol_dynamics::VehicleState;
 
 use super::law::LawName;
-use super::vehicle::Vehicle;
 use super::trajectory::TrajectorySpec;
+use super::vehicle::Vehicle;
 use crate::error::ScenarioError;
 
 /// The leader's initial state and input schedule.
@@ -169,4 +169,3 @@ impl Follower {
         v3(self.offset_m)
     }
 }
-

@@ -32,4 +32,3 @@ pub struct Edge {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lambda: Option<f64>,
 }
-

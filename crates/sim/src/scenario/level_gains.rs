@@ -131,10 +131,7 @@ fn design_error(e: &CertifyError) -> ScenarioError {
         },
         CertifyError::WeightMismatch { .. } => "graph",
     };
-    ScenarioError::invalid(
-        path,
-        &format!("{e} (simulation.level_gains = certified)"),
-    )
+    ScenarioError::invalid(path, &format!("{e} (simulation.level_gains = certified)"))
 }
 
 impl Scenario {
