@@ -23,10 +23,17 @@
 //! law).
 //!
 //! With certified gains `simulation.thrust_floor = "auto"` stays on, with its band from the
-//! largest level gains: the certificate holds only while every attitude error is within
-//! θ_E, which a transient from large initial errors violates; the floor bounds the
-//! inherited thrust whatever the attitudes, and below the certified gains' bands its
-//! `lower` leaves every follower a wider `‖F‖` margin than with the paper's gains.
+//! largest level gains: the certificate holds only while every thrust axis is within θ_E
+//! of its command, which a transient from large initial errors violates (for the first
+//! 15–17 s in the depth study); the floor bounds the inherited thrust whatever the
+//! attitudes, and above the certified gains' bands its `lower` leaves every follower a
+//! wider `‖F‖` margin (≥ 7.2 N in the study) than with the paper's gains (2.07 N). Set
+//! `thrust_floor = "off"` to fly (33) as printed on the certificate alone.
+//!
+//! The price is speed: the certified `k1 + k2` are 2.5–8 times smaller than the paper's,
+//! so a follower that drifted during the attitude transient (its thrust misdirected)
+//! returns at most `k1 + k2` m/s² strong; in the depth study the certified runs converge
+//! within 180 s at depths 2–4 only (docs/errata.md, "The thrust bound at depth").
 
 use serde::{Deserialize, Serialize};
 use vtol_control::Gains;
@@ -39,8 +46,10 @@ use crate::error::ScenarioError;
 
 /// Default `keep` (κ): half of every follower's guaranteed thrust kept as margin.
 pub const DEFAULT_KEEP: f64 = 0.5;
-/// Default `attitude_error_deg` (θ_E), degrees: at 1° the attitude losses of ten levels
-/// take 7 N of the leader's 43.3 N, leaving `k1 + k2 ≈ 0.7` at depth 10 (3.25 at depth 2).
+/// Default `attitude_error_deg` (θ_E), degrees: at 1° the attitude losses (`c_E` of a
+/// parent's thrust, 0.76 N a level) of ten levels take 7 N of the leader's 43.3 N; the
+/// design then gives `k1 + k2` = 3.25 at depth 2 and 1.05–1.40 at depth 10 on the depth
+/// study's graphs (the paper's 8). At 5° a chain of ten is not certifiable.
 pub const DEFAULT_ATTITUDE_ERROR_DEG: f64 = 1.0;
 
 /// `simulation.level_gains`.
