@@ -189,8 +189,7 @@ proptest! {
     /// (`θ_E` = 20°, `κ` = 0.5). At every step at which every follower's thrust-axis
     /// error `∠(R e3, b3c)` has stayed within `θ_E` so far (the certificate's hypothesis),
     /// every reference thrust is at least the certified `f_lo`. Round-off 1e-9 N: norms of
-    /// sums of O(10) N.
-    #[test]
+    /// sums of O(10) N. Run (once) by `simulated_runs_kept_enough_cases`, which counts.
     fn certificate_holds_in_simulation(
         depth in 2usize..=3,
         width in 2usize..=3,
@@ -257,8 +256,10 @@ proptest! {
 fn simulated_runs_kept_enough_cases() {
     certificate_holds_in_simulation();
     let kept = SIMULATED.load(Ordering::Relaxed);
-    // Starting 2° from the slot, the attitude errors stay well inside 20° over 0.5 s; a
-    // case counts only when the hypothesis held at every step. At least half must.
+    println!("hypothesis held over the whole window in {kept} of {SIM_CASES}");
+    // Starting 1 m and 2° from the slot, the thrust axes stay well inside 20° of their
+    // commands over 0.5 s; a case counts only when the hypothesis held at every step (the
+    // file's saved regression seeds run too). At least half must.
     assert!(
         kept >= SIM_CASES as usize / 2,
         "hypothesis held over the whole window in {kept} of {SIM_CASES}"

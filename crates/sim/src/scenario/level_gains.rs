@@ -33,7 +33,8 @@
 //! The price is speed: the certified `k1 + k2` are 2.5–8 times smaller than the paper's,
 //! so a follower that drifted during the attitude transient (its thrust misdirected)
 //! returns at most `k1 + k2` m/s² strong; in the depth study the certified runs converge
-//! within 180 s at depths 2–4 only (docs/errata.md, "The thrust bound at depth").
+//! within 180 s at depths 2–4 only (not depth 3, width 3) and within 185–351 s at every
+//! depth (docs/errata.md, "The thrust bound at depth").
 
 use serde::{Deserialize, Serialize};
 use vtol_control::Gains;
