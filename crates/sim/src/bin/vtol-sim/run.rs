@@ -16,10 +16,10 @@ pub(crate) fn validate(path: &Path, quiet: bool) -> Result<(), Failure> {
     vtol_sim::law_setup::check_runnable(&s)
         .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
     // Assumption 1 at depth: a warning, with the numbers, where it is not certified.
-    let certificate = vtol_sim::setup::build(&s)
-        .and_then(|f| vtol_sim::certificate::certificate(&s, &f))
+    let report = vtol_sim::setup::build(&s)
+        .and_then(|f| vtol_sim::certificate::report(&s, &f))
         .map_err(|e| bad_input(format!("{}: {e}", path.display())))?;
-    for w in certificate.warnings() {
+    for w in report.warnings() {
         eprintln!("vtol-sim: warning: {}: {w}", path.display());
     }
     // The step against the closed loop's linearised modes (`Scenario::step_warnings`).
@@ -35,6 +35,10 @@ pub(crate) fn validate(path: &Path, quiet: bool) -> Result<(), Failure> {
             s.simulation.duration_s,
             s.simulation.integrator.step_s
         );
+        // The per-level gains (when certified) and every follower's certified margin.
+        for line in report.lines() {
+            outln!("  {line}");
+        }
     }
     Ok(())
 }
