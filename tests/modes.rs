@@ -5,7 +5,7 @@
 //! 29.95 / 27.20 / 29.65 s; with `exact` kinematics at 29.95 / 27.35 / 29.65 s and
 //! follower 3's final attitude error drops from 4.7e-5° (paper) to 8.5e-7°; at a 5 ms step
 //! the convergence times equal the 1 ms ones to the 20 Hz log resolution. dag_12 at 1 ms:
-//! every follower converges by 48.05 s (follower 9, three parents).
+//! every follower converges by 47.15 s (follower 9, three parents).
 
 use vtol::sim::{Scenario, Summary};
 
@@ -22,10 +22,17 @@ fn with(from: &str, to: &str) -> String {
 }
 
 fn times(s: &Summary) -> Vec<f64> {
+    for f in &s.followers {
+        assert!(!f.heading_fallback_used, "{f:?}");
+    }
+    times_any_heading(s)
+}
+
+/// The convergence times, whatever heading reference the followers flew.
+fn times_any_heading(s: &Summary) -> Vec<f64> {
     s.followers
         .iter()
         .map(|f| {
-            assert!(!f.heading_fallback_used, "{f:?}");
             f.convergence_time_s
                 .unwrap_or_else(|| panic!("{}: UAV {} did not converge", s.scenario, f.id))
         })
@@ -34,12 +41,14 @@ fn times(s: &Summary) -> Vec<f64> {
 
 #[test]
 fn dag_12_converges() {
-    // A 5 ms step keeps this test short (11 followers); the 1 ms run converges by 48.05 s.
+    // A 5 ms step keeps this test short (11 followers); the 1 ms run converges by 47.15 s.
     let text =
         include_str!("../scenarios/dag_12.toml").replacen("step_s = 0.001", "step_s = 0.005", 1);
     let s = run(&text);
     assert_eq!(s.followers.len(), 11);
-    for t in times(&s) {
+    // Followers 2 and 3 start more than 150° from their R_c: the hybrid heading's
+    // synergistic jump (docs/errata.md, "A hybrid heading for Remark 4") leaves b1d.
+    for t in times_any_heading(&s) {
         assert!(t < 55.0, "converged only at {t} s");
     }
     // Three-parent followers are included (6, 9, 11).

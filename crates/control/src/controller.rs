@@ -303,14 +303,19 @@ impl<T: RealField + Copy> Controller<T> {
                 },
             ));
         }
+        let (b3c, r) = (f_vec / f_norm, state.attitude.matrix());
+        let (b1d, a_ff) = (&reference.heading, &reference.feedforward);
+        let next = hybrid
+            .select(prev, &b3c, r, b1d, a_ff)
+            .map_err(|err| input_error(state, reference, err))?;
+        // The synergistic jump compares V_R/ᾱ1 (19) of the law with each reference held.
+        let lyapunov = |active| {
+            let held = HeadingState { active, ..next };
+            let out = self.evaluate_with(state, reference, held).ok()?;
+            Some(out.diagnostics.v_r / self.gains.alpha1)
+        };
         hybrid
-            .select(
-                prev,
-                &(f_vec / f_norm),
-                state.attitude.matrix(),
-                &reference.heading,
-                &reference.feedforward,
-            )
+            .synergy(next, &b3c, r, b1d, a_ff, lyapunov)
             .map_err(|err| input_error(state, reference, err))
     }
 

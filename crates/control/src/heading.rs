@@ -1,6 +1,7 @@
 //! The heading of (6) near the Remark 4 singularity `b1d ∥ b3c`: today's continuous blend
 //! ([`HeadingMode::Blend`], see [`crate::intermediate`]) or a hybrid selection among six
-//! heading references with hysteresis ([`HeadingMode::Hybrid`]).
+//! heading references with hysteresis and a synergistic jump near `∂D`
+//! ([`HeadingMode::Hybrid`]).
 //!
 //! # Why hybrid
 //! A continuous unit field orthogonal to `b3c` on the whole sphere does not exist
@@ -55,6 +56,36 @@
 //! reference are), so jumps back and forth need the costs to move by `2δ`: no chattering,
 //! no Zeno behaviour.
 //!
+//! # Synergy (the attitude error near `∂D`)
+//! The margin rules above never look at the attitude error, and Lemma 4 alone does not
+//! keep it away from `∂D = {tr E = −1}`: `V_R = α1 Ψ + ½ e_ωᵀJ e_ω` (19) is non-increasing,
+//! but with `Ψ = −ln cos(θ/2)` it allows `cos(θ/2) ≥ exp(−V_R(0)/α1)`, and a large initial
+//! `e_ω(0) = ω(0) − Eᵀω_c(0)` (a commanded attitude that already turns fast at `t = 0`)
+//! lets `θ` come within micro-radians of 180°, where `‖e_E‖ = ½ tan(θ/2)` (17) and with it
+//! `τ` (16) spike. All candidates share `b3c`; they differ by a rotation about it, which is
+//! the yaw part of the error (the tilt `∠(R e3, b3c)` is common to all). Following the
+//! synergistic potentials of Mayhew & Teel, [`HybridHeading::synergy`] adds one jump rule,
+//! evaluated after the margin rules at each sample:
+//! - while the active candidate's error `θ_a > θ_s` ([`HybridHeading::synergy_above`],
+//!   `d_a > sin²(θ_s/2)`), compare `W_h = V_R,h/ᾱ1` (19) of the law with each candidate
+//!   `h` held (the caller supplies it: the law evaluated once per candidate, only then)
+//!   over the admissible candidates (`μ_h ≥ s_hi`), and jump to the smallest if
+//!   `W_a − W_h > κ` ([`HybridHeading::synergy_gap`]).
+//!
+//! Flows: with `h` held and the exact rates of `R_c(h)`, `V̇_R = −α2‖e_ω‖²` (20).
+//! Synergistic jumps: `V_R⁺ < V_R − κ ᾱ1`, a strict decrease, so along flows and these
+//! jumps `V_R(t) ≤ V_R(0)` still holds and at most `V_R/(κ ᾱ1)` of them follow each other
+//! without another kind of jump between; one back needs `W_a − W_h` to move by `2κ`
+//! along a flow (no Zeno behaviour). Invariant after every selection: either
+//! `θ_a ≤ θ_s`, or `W_a ≤ W_h + κ` for every admissible `h`. Since `α1 Ψ_a ≤ V_R,a`,
+//! `‖e_E‖ ≤ ½ exp(Ψ_a) ≤ ½ exp(κ + min_h W_h)` (or `½ tan(θ_s/2)` below `θ_s`): the law
+//! comes no closer to `∂D` than the best reference would, and when the yaw part of the
+//! error is what drives `θ` to 180° (the tilt staying away from it), a jump removes it.
+//! `θ_s > 120°` keeps the rule apart from the return to `b1d` (which needs `d ≤ 3/4`,
+//! `θ ≤ 120°`): a jump away from the primary and the return need `θ_{b1d}` to cross the
+//! band between. Below `θ_s` nothing is evaluated and the law is the one above, bit for
+//! bit (Sections V-A and V-B stay below 90°).
+//!
 //! # Bounds
 //! While `h` is held, `μ_h ≥ s_lo` (up to the drift within one sample), so with
 //! `x = F` (11), `r = ‖F‖`, the formulas of [`crate::intermediate`] give
@@ -84,6 +115,11 @@ pub const DEFAULT_ADMIT_ABOVE: f64 = 0.5;
 pub const DEFAULT_HYSTERESIS: f64 = 0.1;
 /// Default `w`: the weight of the rotation separating a candidate from the primary.
 pub const DEFAULT_RETURN_WEIGHT: f64 = 2.0;
+/// Default `θ_s`, rad: above this attitude error of the active reference the synergistic
+/// jump is considered (150°, the V-B sweep's largest initial error).
+pub const DEFAULT_SYNERGY_ABOVE: f64 = 150.0 * core::f64::consts::PI / 180.0;
+/// Default `κ`: a synergistic jump must lower `V_R/ᾱ1` (19) by more than this.
+pub const DEFAULT_SYNERGY_GAP: f64 = 0.25;
 /// Largest jump size `j = (1 − cos φ)/2` (and post-jump `d`): `φ ≤ 120°`.
 const MAX_JUMP: f64 = 0.75;
 
@@ -156,6 +192,11 @@ pub struct HybridHeading<T: RealField + Copy> {
     pub hysteresis: T,
     /// `w`: weight of the rotation separating a candidate from the primary in the cost.
     pub return_weight: T,
+    /// `θ_s`, rad, in `(2π/3, π]`: the synergistic jump ([`HybridHeading::synergy`]) is
+    /// considered only while the active reference's attitude error exceeds it (`π`: never).
+    pub synergy_above: T,
+    /// `κ > 0`: a synergistic jump must lower `V_R/ᾱ1` (19) by more than this.
+    pub synergy_gap: T,
 }
 
 impl<T: RealField + Copy> Default for HybridHeading<T> {
@@ -166,6 +207,8 @@ impl<T: RealField + Copy> Default for HybridHeading<T> {
             admit_above: c(DEFAULT_ADMIT_ABOVE),
             hysteresis: c(DEFAULT_HYSTERESIS),
             return_weight: c(DEFAULT_RETURN_WEIGHT),
+            synergy_above: c(DEFAULT_SYNERGY_ABOVE),
+            synergy_gap: c(DEFAULT_SYNERGY_GAP),
         }
     }
 }
@@ -185,7 +228,8 @@ pub enum HeadingMode<T: RealField + Copy> {
 }
 
 impl<T: RealField + Copy> HybridHeading<T> {
-    /// Checks `s0 < s_lo < s_hi ≤ 1/√2`, `δ > 0` and `w > 1 + 2δ` (all finite);
+    /// Checks `s0 < s_lo < s_hi ≤ 1/√2`, `δ > 0`, `w > 1 + 2δ`, `2π/3 < θ_s ≤ π` and
+    /// `κ > 0` (all finite);
     /// [`ControlError::InvalidHeadingMode`] names the field otherwise.
     ///
     /// # Errors
@@ -224,6 +268,18 @@ impl<T: RealField + Copy> HybridHeading<T> {
         }
         if !(w.is_finite() && w > 1.0 + 2.0 * delta) {
             return bad("return_weight", w, "must be finite and > 1 + 2 hysteresis");
+        }
+        let (above, gap) = (to_f64(self.synergy_above), to_f64(self.synergy_gap));
+        let pi = core::f64::consts::PI;
+        if !(above > 2.0 * pi / 3.0 && above <= pi) {
+            return bad(
+                "synergy_above",
+                above,
+                "must be > 2 pi/3 (120 deg, the return to b1d) and <= pi",
+            );
+        }
+        if !(gap.is_finite() && gap > 0.0) {
+            return bad("synergy_gap", gap, "must be finite and > 0");
         }
         Ok(())
     }
@@ -336,6 +392,105 @@ impl<T: RealField + Copy> HybridHeading<T> {
                 switches: prev.switches.saturating_add(1),
             },
             None => prev,
+        })
+    }
+
+    /// The synergistic jump (see the [module docs](self), "Synergy"): from `current`
+    /// (after [`HybridHeading::select`]), when the active reference's attitude error
+    /// exceeds [`HybridHeading::synergy_above`], jump to the admissible reference
+    /// (`‖b3c × h‖ ≥ s_hi`) with the smallest `lyapunov(h)` if that lowers it by more than
+    /// [`HybridHeading::synergy_gap`]. `lyapunov(h)` is `V_R/ᾱ1` (19) of the law with
+    /// reference `h` held (`None`: not evaluable, never a target; for the active one: no
+    /// jump). Below the threshold `lyapunov` is not called and `current` is returned
+    /// unchanged. Pure, like `select`.
+    ///
+    /// # Errors
+    /// [`ControlError::HeadingSingular`] when a secondary is active (or needed) and
+    /// `‖a_ff × b1d‖ ≤ √ε`.
+    ///
+    /// # Example
+    /// ```
+    /// use vtol_control::{HeadingReference, HeadingState, HybridHeading};
+    /// use vtol_so3::{Matrix3, Rotation3, Vector3};
+    ///
+    /// let h = HybridHeading::<f64>::default();
+    /// let (b1d, a_ff) = (Vector3::x(), Vector3::new(0.0, 0.0, 10.0));
+    /// // The vehicle yawed by 170° from R_c(b1d) = I: −b1d leaves only 10°.
+    /// let r = *Rotation3::from_axis_angle(&Vector3::z_axis(), 170f64.to_radians()).matrix();
+    /// let psi = |k: HeadingReference| {
+    ///     let angle: f64 = match k {
+    ///         HeadingReference::B1d => 170.0,
+    ///         HeadingReference::MinusB1d => 10.0,
+    ///         _ => 80.0,
+    ///     };
+    ///     // Ψ = −ln cos(θ/2) (19), no kinetic term.
+    ///     Some(-(angle.to_radians() / 2.0).cos().ln())
+    /// };
+    /// let s = h.synergy(HeadingState::PRIMARY, &Vector3::z(), &r, &b1d, &a_ff, psi)?;
+    /// assert_eq!(s.active, HeadingReference::MinusB1d);
+    /// // At 100° (below θ_s = 150°) nothing changes, and Ψ is not evaluated.
+    /// let r = *Rotation3::from_axis_angle(&Vector3::z_axis(), 100f64.to_radians()).matrix();
+    /// let s = h.synergy(HeadingState::PRIMARY, &Vector3::z(), &r, &b1d, &a_ff, |_| unreachable!())?;
+    /// assert_eq!(s, HeadingState::PRIMARY);
+    /// # Ok::<(), vtol_control::ControlError>(())
+    /// ```
+    pub fn synergy<F>(
+        &self,
+        current: HeadingState,
+        b3c: &Vector3<T>,
+        attitude: &Matrix3<T>,
+        heading: &Vector3<T>,
+        feedforward: &Vector3<T>,
+        mut lyapunov: F,
+    ) -> Result<HeadingState, ControlError>
+    where
+        F: FnMut(HeadingReference) -> Option<T>,
+    {
+        let frame = if current.active.is_primary() {
+            None
+        } else {
+            Some(HeadingFrame::values(heading, feedforward)?)
+        };
+        let h_active = frame.as_ref().map_or(*heading, |f| f.value(current.active));
+        let Some(b1c) = first_column(b3c, &h_active) else {
+            return Ok(current);
+        };
+        // d = (3 − tr E)/4 = sin²(θ/2) ≥ sin²(θ_s/2) = (1 − cos θ_s)/2.
+        let quarter = nalgebra::convert::<f64, T>(0.25);
+        let three = nalgebra::convert::<f64, T>(3.0);
+        let b2c = b3c.cross(&b1c);
+        let tr = b1c.dot(&attitude.column(0))
+            + b2c.dot(&attitude.column(1))
+            + b3c.dot(&attitude.column(2));
+        let d = (three - tr) * quarter;
+        let d_above = (T::one() - self.synergy_above.cos()) * nalgebra::convert::<f64, T>(0.5);
+        if !(d > d_above) {
+            return Ok(current);
+        }
+        let frame = match frame {
+            Some(f) => f,
+            None => HeadingFrame::values(heading, feedforward)?,
+        };
+        let Some(v_active) = lyapunov(current.active) else {
+            return Ok(current);
+        };
+        let mut best: Option<(HeadingReference, T)> = None;
+        for k in HeadingReference::ALL {
+            if k == current.active || margin(b3c, &frame.value(k)) < self.admit_above {
+                continue;
+            }
+            if let Some(v) = lyapunov(k).filter(|v| v.is_finite())
+                && best.is_none_or(|(_, vb)| v < vb)
+            {
+                best = Some((k, v));
+            }
+        }
+        Ok(match best {
+            Some((active, v)) if v_active - v > self.synergy_gap => HeadingState {
+                active,
+                switches: current.switches.saturating_add(1),
+            },
+            _ => current,
         })
     }
 }

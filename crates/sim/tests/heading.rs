@@ -105,6 +105,10 @@ fn bad_heading_keys_name_the_field() {
         ("hysteresis = 0.0", "hysteresis"),
         ("return_weight = 1.1", "return_weight"),
         ("return_weight = inf", "return_weight"),
+        ("synergy_above_deg = 100.0", "synergy_above_deg"),
+        ("synergy_above_deg = 181.0", "synergy_above_deg"),
+        ("synergy_gap = 0.0", "synergy_gap"),
+        ("synergy_gap = -1.0", "synergy_gap"),
     ] {
         assert_eq!(
             invalid_path(&table(body)),
@@ -201,4 +205,56 @@ fn sample_53_torque_bounded_by_the_hybrid_heading() {
         assert_eq!(f.heading(3), Some(HeadingState::PRIMARY));
     }
     assert!(blend_peak > 1e4, "the blend spikes: {blend_peak} N·m");
+}
+
+/// Sample `index` of the seed-1 V-B sweep with the user defaults (`heading = "hybrid"`,
+/// `thrust_floor = "auto"`) and the hybrid heading's table `table`.
+fn vb_default_sample(index: usize, table: &str) -> (Scenario, Formation<f64>) {
+    let text = PAPER_FORMATION.replacen("thrust_floor = \"off\"", "thrust_floor = \"auto\"", 1);
+    assert!(
+        text.contains("thrust_floor = \"auto\""),
+        "the floor key is set"
+    );
+    let s = scenario(&with_heading(&text, "hybrid", table));
+    let d = vtol_sim::sweep::sample::draw(&s, &SweepSpec::default(), 1, index)
+        .unwrap_or_else(|e| panic!("{}", e.reason));
+    (d.scenario, d.formation)
+}
+
+/// Peak `‖τ‖` over the first `horizon` seconds (or `Err` with the failure).
+fn peak_torque_until(f: &mut Formation<f64>, dt: f64, horizon: f64) -> Result<f64, String> {
+    let mut peak = peak_torque(f);
+    for _ in 0..(horizon / dt).round() as usize {
+        f.step(dt).map_err(|e| format!("t = {}: {e}", f.time()))?;
+        peak = peak.max(peak_torque(f));
+    }
+    Ok(peak)
+}
+
+/// Samples 959, 803 and 181 of the seed-1 V-B sweep with the user defaults: follower 3
+/// starts 138–148° from its `R_c` with `V_R(0)` up to 6.6 (a commanded attitude turning at
+/// 7 rad/s at t = 0), and without the synergistic jump passes within 0.1° of 180° in the
+/// first 0.7 s (585, 534 and 470 N·m measured). With it every follower's torque stays
+/// below 500 N·m, the V-B sweep's target (samples far from `∂D` peak at up to ~240 N·m).
+/// 3 s covers the approaches (the last at t = 0.63 s) and the recovery.
+#[test]
+fn samples_near_the_domain_boundary_torque_bounded_by_the_synergy() {
+    for index in [959, 803, 181] {
+        let (s, mut f) = vb_default_sample(index, "");
+        let dt = s.simulation.integrator.step_s;
+        let peak = peak_torque_until(&mut f, dt, 3.0).unwrap_or_else(|e| panic!("{index}: {e}"));
+        assert!(peak <= 500.0, "sample {index}: peak |τ| = {peak} N·m");
+        let h = f.heading(3).unwrap_or_else(|| panic!("follower 3"));
+        if index != 803 {
+            assert!(h.switches >= 1, "sample {index}: follower 3 never jumped");
+        }
+    }
+    // The same initial condition without the rule (θ_s = 180°): the spike is back.
+    let (s, mut f) = vb_default_sample(
+        959,
+        "[simulation.hybrid_heading]\nsynergy_above_deg = 180.0\n",
+    );
+    let dt = s.simulation.integrator.step_s;
+    let peak = peak_torque_until(&mut f, dt, 0.2).unwrap_or_else(|e| panic!("{e}"));
+    assert!(peak > 500.0, "without the synergy: {peak} N·m");
 }

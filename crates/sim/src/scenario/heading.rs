@@ -11,6 +11,9 @@
 //! admit_above = 0.5     # jump only to a heading with ‖b3c × h‖ ≥ this (≤ 1/√2)
 //! hysteresis = 0.1      # a voluntary jump must lower the cost by more than this
 //! return_weight = 2.0   # weight of the rotation back to b1d (> 1 + 2 hysteresis)
+//! synergy_above_deg = 150.0  # above this attitude error, jump to the reference with the
+//!                            # smallest V_R (120 < it <= 180; 180: never)
+//! synergy_gap = 0.25    # ... if that lowers V_R/alpha1 by more than this
 //! ```
 //!
 //! The hybrid heading is bit for bit the blend wherever `‖b3c × b1d‖ ≥ 0.3` (and the
@@ -56,6 +59,13 @@ pub struct HybridHeadingSpec {
     /// `w`: the weight of the rotation separating a heading from `b1d` (`> 1 + 2δ`).
     #[serde(default = "default_return_weight")]
     pub return_weight: f64,
+    /// `θ_s`, degrees: the synergistic jump is considered above this attitude error of
+    /// the active heading (`(120, 180]`, 180: never).
+    #[serde(default = "default_synergy_above_deg")]
+    pub synergy_above_deg: f64,
+    /// `κ`: a synergistic jump must lower `V_R/ᾱ1` (19) by more than this.
+    #[serde(default = "default_synergy_gap")]
+    pub synergy_gap: f64,
 }
 
 fn default_switch_below() -> f64 {
@@ -70,6 +80,12 @@ fn default_hysteresis() -> f64 {
 fn default_return_weight() -> f64 {
     vtol_control::heading::DEFAULT_RETURN_WEIGHT
 }
+fn default_synergy_above_deg() -> f64 {
+    vtol_control::heading::DEFAULT_SYNERGY_ABOVE.to_degrees()
+}
+fn default_synergy_gap() -> f64 {
+    vtol_control::heading::DEFAULT_SYNERGY_GAP
+}
 
 impl Default for HybridHeadingSpec {
     fn default() -> Self {
@@ -78,6 +94,8 @@ impl Default for HybridHeadingSpec {
             admit_above: default_admit_above(),
             hysteresis: default_hysteresis(),
             return_weight: default_return_weight(),
+            synergy_above_deg: default_synergy_above_deg(),
+            synergy_gap: default_synergy_gap(),
         }
     }
 }
@@ -103,8 +121,18 @@ pub fn heading_mode(
                 admit_above: t.admit_above,
                 hysteresis: t.hysteresis,
                 return_weight: t.return_weight,
+                synergy_above: t.synergy_above_deg.to_radians(),
+                synergy_gap: t.synergy_gap,
             };
             hybrid.validate().map_err(|e| match e {
+                ControlError::InvalidHeadingMode {
+                    field: "synergy_above",
+                    reason,
+                    ..
+                } => ScenarioError::invalid(
+                    "simulation.hybrid_heading.synergy_above_deg",
+                    &format!("is {}: {reason}", t.synergy_above_deg),
+                ),
                 ControlError::InvalidHeadingMode {
                     field,
                     value,

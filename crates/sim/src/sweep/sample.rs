@@ -15,7 +15,7 @@ use nalgebra::{Quaternion, Rotation3, UnitQuaternion, Vector3};
 use rand_core::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
-use vtol_control::ControlOutput;
+use vtol_control::{ControlOutput, HeadingMode, HybridHeading};
 use vtol_dynamics::VehicleState;
 use vtol_formation::{Formation, FormationError, layered};
 
@@ -238,16 +238,27 @@ pub fn draw(
     }
     let (graph, _) = s.graph().map_err(|e| fail(e.to_string(), 0))?;
     let heading = setup::heading_mode(&s).map_err(|e| fail(e.to_string(), 0))?;
-    let build = |states: &[VehicleState<f64>]| {
+    // The draws are accepted on the error to the R_c of the margin rules alone: the
+    // synergistic jump (vtol_control::heading) may change the reference at t = 0, and the
+    // sample set must not depend on it.
+    let accept_heading = match heading {
+        HeadingMode::Hybrid(h) => HeadingMode::Hybrid(HybridHeading {
+            synergy_above: PI,
+            ..h
+        }),
+        blend => blend,
+    };
+    let build_with = |heading, states: &[VehicleState<f64>]| {
         let config = setup::config_with(&s, states.to_vec()).map_err(|e| e.to_string())?;
         Ok::<_, String>(setup::formation(config, heading))
     };
+    let build = |states: &[VehicleState<f64>]| build_with(accept_heading, states);
 
     let mut draws = vec![0usize; n];
     let total = |d: &[usize]| d.iter().sum::<usize>();
     let formation = match spec.attitude {
         AttitudeSampling::Nominal => {
-            let f = build(&states)
+            let f = build_with(heading, &states)
                 .map_err(|e| fail(e, 0))?
                 .map_err(|e| fail(e.to_string(), 0))?;
             setup::check_domain(&f).map_err(|e| fail(e.to_string(), 0))?;
@@ -309,7 +320,10 @@ pub fn draw(
                     }
                 }
             }
-            accepted.ok_or_else(|| fail("the graph has no follower".into(), total(&draws)))?
+            accepted.ok_or_else(|| fail("the graph has no follower".into(), total(&draws)))?;
+            build_with(heading, &states)
+                .map_err(|e| fail(e, total(&draws)))?
+                .map_err(|e| fail(e.to_string(), total(&draws)))?
         }
     };
     let outputs = formation
