@@ -464,7 +464,7 @@ impl<T: RealField + Copy> HybridHeading<T> {
             + b3c.dot(&attitude.column(2));
         let d = (three - tr) * quarter;
         let d_above = (T::one() - self.synergy_above.cos()) * nalgebra::convert::<f64, T>(0.5);
-        if !(d > d_above) {
+        if d.partial_cmp(&d_above) != Some(core::cmp::Ordering::Greater) {
             return Ok(current);
         }
         let frame = match frame {
