@@ -46,9 +46,12 @@ proptest! {
     fn forwards_every_method(
         p in prop::array::uniform3(-5.0f64..5.0),
         v in prop::array::uniform3(-2.0f64..2.0),
-        u in prop::array::uniform3(-1.0f64..1.0),
+        // Attitudes within 0.87 rad of identity and |yaw| < 1 keep the attitude error below
+        // 107°, under the synergistic jump's 150° (heading.rs): there `evaluate_law`, which
+        // selects from the primary, keeps the primary, so the held non-primary differs.
+        u in prop::array::uniform3(-0.5f64..0.5),
         w in prop::array::uniform3(-1.0f64..1.0),
-        yaw in -3.0f64..3.0,
+        yaw in -1.0f64..1.0,
         k in 1usize..6,
     ) {
         let s = VehicleState {
