@@ -53,7 +53,16 @@ fn main() {
                 let t = k as f64 * dt;
                 let zk = z;
                 stepper
-                    .step_with_force(
+                    .with_force(|_, _, st| {
+                        if disturbed {
+                            let mut air = *st;
+                            air.velocity -= wind;
+                            drag.force(&air)
+                        } else {
+                            Vector3::zeros()
+                        }
+                    })
+                    .step(
                         Method::Rk4,
                         &[p],
                         &mut s,
@@ -74,15 +83,6 @@ fn main() {
                             };
                             u[0] = c.evaluate_law(&st[0], &r)?.inputs;
                             Ok::<_, ControlError>(())
-                        },
-                        |_, _, st| {
-                            if disturbed {
-                                let mut air = *st;
-                                air.velocity -= wind;
-                                drag.force(&air)
-                            } else {
-                                Vector3::zeros()
-                            }
                         },
                     )
                     .expect("the run stays flyable");

@@ -67,7 +67,10 @@ fn fly(
         let t = k as f64 * dt;
         let zk = z;
         stepper
-            .step_with_force(
+            .with_force(|_, _, st| {
+                outside.wind + outside.drag.map_or(Vector3::zeros(), |d| d.force(st))
+            })
+            .step(
                 Method::Rk4,
                 &[p],
                 &mut s,
@@ -78,7 +81,6 @@ fn fly(
                     u[0] = c.evaluate_law(&st[0], &r)?.inputs;
                     Ok::<_, ControlError>(())
                 },
-                |_, _, st| outside.wind + outside.drag.map_or(Vector3::zeros(), |d| d.force(st)),
             )
             .unwrap();
         let r = reference(t + dt);
@@ -132,7 +134,8 @@ fn a_known_force_fed_forward_is_tracked_exactly() {
         for k in 0..steps {
             let t = k as f64 * dt;
             stepper
-                .step_with_force(
+                .with_force(|t, _, _| known_force(t).value)
+                .step(
                     Method::Rk4,
                     &[params],
                     &mut s,
@@ -143,7 +146,6 @@ fn a_known_force_fed_forward_is_tracked_exactly() {
                         u[0] = c.evaluate_law(&st[0], &r)?.inputs;
                         Ok::<_, ControlError>(())
                     },
-                    |t, _, _| known_force(t).value,
                 )
                 .unwrap();
             last = (s[0].position - reference(t + dt).position).norm();

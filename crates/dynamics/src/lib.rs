@@ -53,9 +53,9 @@ mod motor;
 
 pub use allocation::{Allocation, Allocator, MAX_ALLOCATION_CONDITION, Rotor, Saturation, Spin};
 pub use error::{DynamicsError, StepError};
-#[cfg(feature = "alloc")]
-pub use integrator::MultiStepper;
 pub use integrator::{AdaptiveSolution, AdaptiveStep, AdaptiveStepper, Method, step, step_zoh};
+#[cfg(feature = "alloc")]
+pub use integrator::{MultiStepper, WithForce};
 pub use leader::{ConstantSchedule, FnSchedule, InputSchedule, LeaderInputs, SinusoidalTorque};
 pub use mixer::{QuadMixer, RotorCommand};
 pub use model::{

@@ -391,7 +391,7 @@ pub fn rhs_with_force<T: RealField + Copy>(
 /// Linear rotor drag: the force `F_drag = −R D Rᵀ v` (N, inertial frame) of a diagonal
 /// drag matrix `D = diag(d_x, d_y, d_z)` (N·s/m) on the body-frame velocity `Rᵀ v`, as
 /// common quadrotor simulators model blade flapping and induced drag. Add it to the
-/// external force of [`rhs_with_force`] (or `MultiStepper::step_with_force`, whose force
+/// external force of [`rhs_with_force`] (or `MultiStepper::with_force`, whose force
 /// closure sees the stage state); the drag-free [`rhs`] is untouched.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]

@@ -477,7 +477,7 @@ mod random_states {
     }
 }
 
-/// `step_with_force`: a hovering vehicle (`f = m g`, level, `τ = 0`) under a force
+/// `with_force`: a hovering vehicle (`f = m g`, level, `τ = 0`) under a force
 /// `F(t) = F₀ + F₁ t` has `v(t) = (F₀ t + F₁ t²/2)/m`, `p(t) = (F₀ t²/2 + F₁ t³/6)/m`,
 /// polynomials of degree ≤ 3 that RK4 integrates exactly (round-off only: 1e-12). A zero
 /// force reproduces `step`; a non-finite force is an error naming the vehicle.
@@ -496,7 +496,17 @@ fn multi_step_with_force() {
     let dt = 0.01;
     for k in 0..200 {
         stepper
-            .step_with_force(
+            .with_force(
+                // Vehicle 1 feels no force.
+                |t, i, _| {
+                    if i == 0 {
+                        f0 + f1 * t
+                    } else {
+                        Vector3::zeros()
+                    }
+                },
+            )
+            .step(
                 Method::Rk4,
                 &[params; 2],
                 &mut states,
@@ -505,14 +515,6 @@ fn multi_step_with_force() {
                 |_, _, out: &mut [Inputs<f64>]| {
                     out.fill(hover);
                     Ok::<_, Infallible>(())
-                },
-                // Vehicle 1 feels no force.
-                |t, i, _| {
-                    if i == 0 {
-                        f0 + f1 * t
-                    } else {
-                        Vector3::zeros()
-                    }
                 },
             )
             .unwrap();
@@ -537,10 +539,9 @@ fn multi_step_with_force() {
         let t = k as f64 * 0.01;
         sa.step(Method::Rk4, &[params], &mut a, t, 0.01, law)
             .unwrap();
-        sb.step_with_force(Method::Rk4, &[params], &mut b, t, 0.01, law, |_, _, _| {
-            Vector3::zeros()
-        })
-        .unwrap();
+        sb.with_force(|_, _, _| Vector3::zeros())
+            .step(Method::Rk4, &[params], &mut b, t, 0.01, law)
+            .unwrap();
     }
     assert_eq!(a[0].position, b[0].position);
     assert_eq!(a[0].velocity, b[0].velocity);
@@ -548,9 +549,8 @@ fn multi_step_with_force() {
     assert_eq!(a[0].angular_velocity, b[0].angular_velocity);
 
     let err = sa
-        .step_with_force(Method::Rk4, &[params], &mut a, 0.0, 0.01, law, |_, _, _| {
-            Vector3::new(f64::NAN, 0.0, 0.0)
-        })
+        .with_force(|_, _, _| Vector3::new(f64::NAN, 0.0, 0.0))
+        .step(Method::Rk4, &[params], &mut a, 0.0, 0.01, law)
         .unwrap_err();
     assert!(format!("{err}").contains("vehicle 0"), "{err}");
 }

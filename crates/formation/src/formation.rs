@@ -261,15 +261,12 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                 let (method, params, states) = (self.method, &self.params, &mut self.states);
                 match (&self.wind, &self.drag) {
                     (None, None) => self.stepper.step(method, params, states, self.t, dt, law),
-                    (w, d) => self.stepper.step_with_force(
-                        method,
-                        params,
-                        states,
-                        self.t,
-                        dt,
-                        law,
-                        |ts, i, x: &VehicleState<T>| plant_force(w.as_ref(), d.as_ref(), ts, i, x),
-                    ),
+                    (w, d) => self
+                        .stepper
+                        .with_force(|ts, i, x: &VehicleState<T>| {
+                            plant_force(w.as_ref(), d.as_ref(), ts, i, x)
+                        })
+                        .step(method, params, states, self.t, dt, law),
                 }
                 .map_err(unwrap_step)?;
                 self.t += dt;
@@ -313,17 +310,12 @@ impl<T: RealField + Copy, L: TrackingLaw<T> + Sync> Formation<T, L> {
                     let h = stop - self.t;
                     match (&self.wind, &self.drag) {
                         (None, None) => self.stepper.step(method, params, states, self.t, h, law),
-                        (w, d) => self.stepper.step_with_force(
-                            method,
-                            params,
-                            states,
-                            self.t,
-                            h,
-                            law,
-                            |ts, i, x: &VehicleState<T>| {
+                        (w, d) => self
+                            .stepper
+                            .with_force(|ts, i, x: &VehicleState<T>| {
                                 plant_force(w.as_ref(), d.as_ref(), ts, i, x)
-                            },
-                        ),
+                            })
+                            .step(method, params, states, self.t, h, law),
                     }
                     .map_err(unwrap_step)?;
                     self.t = stop;

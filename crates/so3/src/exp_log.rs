@@ -146,6 +146,28 @@ pub fn exp<T: RealField + Copy>(omega: &Vector3<T>) -> Rotation3<T> {
     rodrigues(omega, a, b)
 }
 
+/// [`exp`] for rotation vectors known not to be huge, such as the stage increments of a
+/// Lie-group integrator (`‖ω‖ < π`, checked by the caller): bit for bit [`exp`] whenever
+/// `‖ω‖ < 1e8` rad or `ω` is not finite, without [`exp`]'s test for larger angles (one
+/// comparison and branch per call on the integrators' hot path). Beyond `1e8` rad the
+/// result loses accuracy (the argument of `sin_cos(θ/2)` is no longer exact) and is
+/// `NaN` once `θ²` overflows; use [`exp`] there.
+///
+/// ```
+/// use vtol_so3::{Vector3, exp, exp_small};
+///
+/// let w = Vector3::new(0.01, -0.02, 0.03);
+/// assert_eq!(exp_small(&w), exp(&w));
+/// let w = Vector3::new(2.0, -1.0, 0.5);
+/// assert_eq!(exp_small(&w), exp(&w));
+/// ```
+#[must_use]
+#[inline(always)]
+pub fn exp_small<T: RealField + Copy>(omega: &Vector3<T>) -> Rotation3<T> {
+    let (a, b) = exp_coefficients(omega.norm_squared());
+    rodrigues(omega, a, b)
+}
+
 /// [`exp`] for `θ² ≥ LARGE_ANGLE_SQ` (`ω = (x, y, z)`), out of line and cold, so that the
 /// ordinary branches of `exp` stay as cheap as before the branch existed.
 #[cold]

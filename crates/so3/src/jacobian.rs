@@ -193,6 +193,30 @@ pub fn right_jacobian_inv_mul<T: RealField + Copy>(u: &Vector3<T>, v: &Vector3<T
     v + uv * c::<T>(0.5) + u.cross(&uv) * coeff_d(theta2)
 }
 
+/// [`right_jacobian_inv_mul`] for `u` known not to be huge, such as a Lie-group
+/// integrator's stage increment (`‖u‖ < π`, checked by the caller): bit for bit
+/// [`right_jacobian_inv_mul`] whenever `‖u‖ < 1e8` or `u` is not finite, without its test
+/// for larger `u` (one comparison and branch per call on the integrators' hot path).
+/// Beyond, the result loses accuracy and is `NaN` once `‖u‖²` overflows.
+///
+/// ```
+/// use vtol_so3::{Vector3, right_jacobian_inv_mul, right_jacobian_inv_mul_small};
+///
+/// let (u, w) = (Vector3::new(0.03, -0.02, 0.05), Vector3::new(1.0, 2.0, 3.0));
+/// assert_eq!(right_jacobian_inv_mul_small(&u, &w), right_jacobian_inv_mul(&u, &w));
+/// let u = Vector3::new(1.5, -0.7, 0.9);
+/// assert_eq!(right_jacobian_inv_mul_small(&u, &w), right_jacobian_inv_mul(&u, &w));
+/// ```
+#[must_use]
+#[inline(always)]
+pub fn right_jacobian_inv_mul_small<T: RealField + Copy>(
+    u: &Vector3<T>,
+    v: &Vector3<T>,
+) -> Vector3<T> {
+    let uv = u.cross(v);
+    v + uv * c::<T>(0.5) + u.cross(&uv) * coeff_d(u.norm_squared())
+}
+
 /// Inverse left Jacobian `J_l⁻¹(u) = J_r⁻¹(−u)`.
 ///
 /// ```

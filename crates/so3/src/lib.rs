@@ -61,12 +61,12 @@ pub use attitude_error::{
 };
 pub use error::So3Error;
 pub use euler::{from_euler, is_gimbal_lock, to_euler};
-pub use exp_log::{angle, exp, log};
+pub use exp_log::{angle, exp, exp_small, log};
 pub use geodesic::{distance, geodesic};
 pub use hat::{hat, vee, vee_antisymmetric};
 pub use jacobian::{
     left_jacobian, left_jacobian_inv, right_jacobian, right_jacobian_derivative,
-    right_jacobian_inv, right_jacobian_inv_mul,
+    right_jacobian_inv, right_jacobian_inv_mul, right_jacobian_inv_mul_small,
 };
 pub use projection::{check_rotation, nearest_rotation, rotation_from_matrix, rotation_tolerance};
 pub use scalar::{all_finite, to_f64};

@@ -31,7 +31,7 @@ mod tableau;
 use core::convert::Infallible;
 
 use nalgebra::{RealField, Rotation3, SVector, Vector3};
-use vtol_so3::{all_finite, exp, right_jacobian_inv_mul, to_f64};
+use vtol_so3::{all_finite, exp_small, right_jacobian_inv_mul_small, to_f64};
 
 use crate::error::{DynamicsError, StepError};
 use crate::model::{Inputs, VehicleParams, VehicleState, rhs, rhs_with_force};
@@ -39,7 +39,7 @@ use crate::model::{Inputs, VehicleParams, VehicleState, rhs, rhs_with_force};
 pub use adaptive::{AdaptiveSolution, AdaptiveStep, AdaptiveStepper};
 pub(crate) use checks::{check_attitude, check_dt, check_inputs, check_state, check_t};
 #[cfg(feature = "alloc")]
-pub use multi::MultiStepper;
+pub use multi::{MultiStepper, WithForce};
 use tableau::Tableau;
 
 /// What a non-finite result state is reported as.
@@ -145,12 +145,14 @@ fn theta_of<T: RealField + Copy>(z: &Tangent<T>) -> Vector3<T> {
 /// The state at local coordinates `z` (an increment `[Θ, Δp, Δv, Δω]`) around `start`:
 /// `(R₀ exp(Θ), p₀ + Δp, v₀ + Δv, ω₀ + Δω)`. Stage increments are small (`‖Θ‖ ~ h‖ω‖`),
 /// where `exp` takes its trig-free series branch; `exp(0) = I` exactly, so a zero `Θ`
-/// returns `R₀` bit for bit.
+/// returns `R₀` bit for bit. [`exp_small`]: a state whose `Θ` does not
+/// [fit](theta_fits) (`‖Θ‖ ≥ π`) is never used (the stage or step is refused), and below
+/// `π` it is [`vtol_so3::exp`] bit for bit without the large-angle test.
 #[inline(always)]
 fn apply<T: RealField + Copy>(start: &VehicleState<T>, z: &Tangent<T>) -> VehicleState<T> {
     let theta = theta_of(z);
     VehicleState {
-        attitude: compose(&start.attitude, &exp(&theta)),
+        attitude: compose(&start.attitude, &exp_small(&theta)),
         position: start.position + Vector3::new(z[3], z[4], z[5]),
         velocity: start.velocity + Vector3::new(z[6], z[7], z[8]),
         angular_velocity: start.angular_velocity + Vector3::new(z[9], z[10], z[11]),
@@ -169,7 +171,9 @@ fn compose<T: RealField + Copy>(a: &Rotation3<T>, b: &Rotation3<T>) -> Rotation3
 
 /// The rate of the local coordinates at `state = start · exp(Θ)`:
 /// `[J_r⁻¹(Θ) ω, ṗ, v̇, ω̇]`, with `J_r⁻¹(Θ) ω` applied as a vector
-/// ([`right_jacobian_inv_mul`], exact). `theta = None` means `Θ = 0` (the first stage of an
+/// ([`right_jacobian_inv_mul_small`]: exact, and bit for bit
+/// [`vtol_so3::right_jacobian_inv_mul`] for the stage's `Θ`, which [fits](theta_fits)
+/// when the rates are asked for). `theta = None` means `Θ = 0` (the first stage of an
 /// explicit method), where `J_r⁻¹ = I`.
 #[inline(always)]
 fn tangent<T: RealField + Copy>(
@@ -184,7 +188,7 @@ fn tangent<T: RealField + Copy>(
         None => rhs(params, state, inputs),
     };
     let w = match theta {
-        Some(theta) => right_jacobian_inv_mul(theta, &d.body_rate),
+        Some(theta) => right_jacobian_inv_mul_small(theta, &d.body_rate),
         None => d.body_rate,
     };
     let (p, v, a) = (d.position_dot, d.velocity_dot, d.angular_acceleration);
@@ -338,30 +342,60 @@ pub(crate) fn no_force<T: RealField + Copy>(
 #[cfg(feature = "parallel")]
 pub(crate) const PARALLEL_MIN_VEHICLES: usize = 128;
 
-/// Runs the stages of `tab` for `n` coupled vehicles. `ks[i]` receives vehicle `i`'s
-/// stage rates (slot `s` briefly holds stage `s`'s `Θ`, see [`stage_state`]); `stage` and
-/// `inputs` are scratch of length `n` (stage 0 uses `start` directly). `force(t, i, state)` is
-/// an optional external force on vehicle `i` (`None`: the plain [`rhs`]). The caller has
-/// checked `dt`, `t`, the start states and all slice lengths.
-#[allow(clippy::too_many_arguments)]
+/// One step's job for [`run_stages`]: the method's tableau, the vehicles' parameters and
+/// start states, the start time and the step. The caller has checked `dt`, `t`, the start
+/// states and all slice lengths.
+pub(crate) struct StageJob<'a, T: RealField + Copy, const W: usize> {
+    pub(crate) tab: &'a Tableau<W>,
+    pub(crate) params: &'a [VehicleParams<T>],
+    pub(crate) start: &'a [VehicleState<T>],
+    pub(crate) t: T,
+    pub(crate) dt: T,
+}
+
+/// The per-vehicle scratch of [`run_stages`], each of length `n`: `ks[i]` receives vehicle
+/// `i`'s stage rates (slot `s` briefly holds stage `s`'s `Θ`, see [`stage_state`]),
+/// `stage` the stage states (stage 0 uses the start directly), `inputs` the inputs.
+pub(crate) struct Scratch<'a, T: RealField + Copy, const W: usize> {
+    pub(crate) ks: &'a mut [[Tangent<T>; W]],
+    pub(crate) stage: &'a mut [VehicleState<T>],
+    pub(crate) inputs: &'a mut [Inputs<T>],
+}
+
+/// The closures of a step: `control(t, states, out)` writes every vehicle's inputs,
+/// `force(t, i, state)` is an optional external force on vehicle `i` (`None`: the plain
+/// [`rhs`]); `parallel` lets the per-vehicle arithmetic run on rayon (feature `parallel`;
+/// only the plain `step` asks for it, a force closure is `FnMut`).
+pub(crate) struct Laws<'a, C, F> {
+    pub(crate) control: &'a mut C,
+    pub(crate) force: &'a mut F,
+    pub(crate) parallel: bool,
+}
+
+/// Runs the stages of `job.tab` for `n` coupled vehicles into `scratch` (see [`Scratch`]).
 fn run_stages<T, E, C, F, const W: usize>(
-    tab: &Tableau<W>,
-    params: &[VehicleParams<T>],
-    start: &[VehicleState<T>],
-    t: T,
-    dt: T,
-    ks: &mut [[Tangent<T>; W]],
-    stage: &mut [VehicleState<T>],
-    inputs: &mut [Inputs<T>],
-    control: &mut C,
-    force: &mut F,
-    parallel: bool,
+    job: &StageJob<'_, T, W>,
+    scratch: Scratch<'_, T, W>,
+    laws: Laws<'_, C, F>,
 ) -> Result<(), StepError<E>>
 where
     T: RealField + Copy,
     C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
     F: FnMut(T, usize, &VehicleState<T>) -> Option<Vector3<T>>,
 {
+    let StageJob {
+        tab,
+        params,
+        start,
+        t,
+        dt,
+    } = *job;
+    let Scratch { ks, stage, inputs } = scratch;
+    let Laws {
+        control,
+        force,
+        parallel,
+    } = laws;
     #[cfg(feature = "parallel")]
     let parallel = parallel && stage.len() >= PARALLEL_MIN_VEHICLES;
     #[cfg(not(feature = "parallel"))]
@@ -478,20 +512,24 @@ where
         }
         Ok(())
     };
-    run_stages(
+    let job = StageJob {
         tab,
-        core::slice::from_ref(params),
-        core::slice::from_ref(state),
+        params: core::slice::from_ref(params),
+        start: core::slice::from_ref(state),
         t,
         dt,
-        &mut ks,
-        &mut stage,
-        &mut inputs,
-        &mut multi,
-        &mut no_force,
-        false,
-    )
-    .map_err(|e| match e {
+    };
+    let scratch = Scratch {
+        ks: &mut ks,
+        stage: &mut stage,
+        inputs: &mut inputs,
+    };
+    let laws = Laws {
+        control: &mut multi,
+        force: &mut no_force,
+        parallel: false,
+    };
+    run_stages(&job, scratch, laws).map_err(|e| match e {
         StepError::Dynamics(DynamicsError::VehicleNonFinite { what, .. }) => {
             StepError::Dynamics(DynamicsError::NonFinite { what })
         }

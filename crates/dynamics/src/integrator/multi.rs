@@ -9,8 +9,8 @@ use core::convert::Infallible;
 use nalgebra::{RealField, Rotation3, Vector3};
 
 use super::{
-    Method, Tangent, Weights, check_dt, check_inputs, check_state, check_t, finish, first_bad_end,
-    no_force, run_stages,
+    Laws, Method, Scratch, StageJob, Tangent, Weights, check_dt, check_inputs, check_state,
+    check_t, finish, first_bad_end, no_force, run_stages,
 };
 use crate::error::{DynamicsError, StepError};
 use crate::model::{Inputs, VehicleParams, VehicleState};
@@ -52,7 +52,7 @@ impl<T: RealField + Copy> MultiStepper<T> {
 
     /// With `on`, [`MultiStepper::step`] computes the vehicles' stage states and rates in
     /// parallel (rayon's global pool). Each vehicle's arithmetic is unchanged, so results
-    /// are bit-identical to the sequential path. [`MultiStepper::step_with_force`] stays
+    /// are bit-identical to the sequential path. [`MultiStepper::with_force`] stays
     /// sequential (its force closure is `FnMut`).
     #[cfg(feature = "parallel")]
     pub fn set_parallel(&mut self, on: bool) {
@@ -132,56 +132,57 @@ impl<T: RealField + Copy> MultiStepper<T> {
     where
         C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
     {
-        let parallel = self.parallel;
-        self.advance(
-            method,
-            params,
-            states,
-            t,
-            dt,
-            &mut inputs,
-            &mut no_force,
-            parallel,
-        )
+        let laws = Laws {
+            control: &mut inputs,
+            force: &mut no_force,
+            parallel: self.parallel,
+        };
+        self.advance(method, params, states, (t, dt), laws)
     }
 
-    /// [`MultiStepper::step`] with an external inertial force on every vehicle's centre
-    /// of mass (wind, a tether, …): at every stage, vehicle `i`'s translational dynamics
-    /// use `vtol_dynamics::rhs_with_force` with `force(t_stage, i, stage_state)` (N). The
-    /// force must be a smooth function of time and state for the method's order to hold.
+    /// This stepper with an external inertial force on every vehicle's centre of mass
+    /// (wind, a tether, …): [`WithForce::step`] is [`MultiStepper::step`] where, at every
+    /// stage, vehicle `i`'s translational dynamics use `vtol_dynamics::rhs_with_force` with
+    /// `force(t_stage, i, stage_state)` (N). The force must be a smooth function of time
+    /// and state for the method's order to hold.
     ///
-    /// # Errors
-    /// As [`MultiStepper::step`], plus a non-finite force (naming the vehicle).
-    #[allow(clippy::too_many_arguments)]
-    pub fn step_with_force<E, C, F>(
-        &mut self,
-        method: Method,
-        params: &[VehicleParams<T>],
-        states: &mut [VehicleState<T>],
-        t: T,
-        dt: T,
-        mut inputs: C,
-        mut force: F,
-    ) -> Result<(), StepError<E>>
+    /// ```
+    /// use vtol_dynamics::{Inputs, Method, MultiStepper, VehicleParams, VehicleState};
+    /// use vtol_so3::{Rotation3, Vector3};
+    ///
+    /// let params = [VehicleParams::<f64>::paper()];
+    /// let mut states = [VehicleState::at_rest(Vector3::zeros(), Rotation3::identity())];
+    /// let mut stepper = MultiStepper::new(1);
+    /// // No thrust, and a force m g upwards (z down): the vehicle stays where it is.
+    /// let up = Vector3::new(0.0, 0.0, -params[0].mass() * params[0].gravity());
+    /// stepper
+    ///     .with_force(|_t, _i, _x: &VehicleState<f64>| up)
+    ///     .step(Method::Rk4, &params, &mut states, 0.0, 0.1, |_t, _stage, out| {
+    ///         out[0] = Inputs { thrust: 0.0, torque: Vector3::zeros() };
+    ///         Ok::<_, core::convert::Infallible>(())
+    ///     })
+    ///     .unwrap();
+    /// assert!(states[0].position.norm() < 1e-15);
+    /// ```
+    pub fn with_force<F>(&mut self, force: F) -> WithForce<'_, T, F>
     where
-        C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
         F: FnMut(T, usize, &VehicleState<T>) -> Vector3<T>,
     {
-        let mut some = |t: T, i: usize, s: &VehicleState<T>| Some(force(t, i, s));
-        self.advance(method, params, states, t, dt, &mut inputs, &mut some, false)
+        WithForce {
+            stepper: self,
+            force,
+        }
     }
 
-    #[allow(clippy::too_many_arguments)]
+    /// The common step: lengths and start checked, the stages run, the end states
+    /// committed only if all are acceptable; from `t` to `t + dt`.
     fn advance<E, C, F>(
         &mut self,
         method: Method,
         params: &[VehicleParams<T>],
         states: &mut [VehicleState<T>],
-        t: T,
-        dt: T,
-        inputs: &mut C,
-        force: &mut F,
-        parallel: bool,
+        (t, dt): (T, T),
+        laws: Laws<'_, C, F>,
     ) -> Result<(), StepError<E>>
     where
         C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
@@ -195,19 +196,20 @@ impl<T: RealField + Copy> MultiStepper<T> {
             check_state(s).map_err(|what| DynamicsError::VehicleNonFinite { vehicle, what })?;
         }
         let tab = method.tableau();
-        run_stages(
+        let parallel = laws.parallel;
+        let job = StageJob {
             tab,
             params,
-            states,
+            start: states,
             t,
             dt,
-            &mut self.ks,
-            &mut self.stage,
-            &mut self.inputs,
-            inputs,
-            force,
-            parallel,
-        )?;
+        };
+        let scratch = Scratch {
+            ks: &mut self.ks,
+            stage: &mut self.stage,
+            inputs: &mut self.inputs,
+        };
+        run_stages(&job, scratch, laws)?;
         // Final combination into the stage buffer; commit only if every vehicle's `Θ` fits
         // and its end state is finite (the first offender is searched for on failure).
         let hb = Weights::new(&tab.b, tab.stages, dt);
@@ -287,5 +289,45 @@ impl<T: RealField + Copy> MultiStepper<T> {
             },
         )
         .map_err(DynamicsError::from)
+    }
+}
+
+/// A [`MultiStepper`] with an external force on every vehicle, from
+/// [`MultiStepper::with_force`].
+#[derive(Debug)]
+pub struct WithForce<'s, T: RealField + Copy, F> {
+    stepper: &'s mut MultiStepper<T>,
+    force: F,
+}
+
+impl<T: RealField + Copy, F> WithForce<'_, T, F>
+where
+    F: FnMut(T, usize, &VehicleState<T>) -> Vector3<T>,
+{
+    /// [`MultiStepper::step`] under the force (see [`MultiStepper::with_force`]); always
+    /// sequential (the force closure is `FnMut`).
+    ///
+    /// # Errors
+    /// As [`MultiStepper::step`], plus a non-finite force (naming the vehicle).
+    pub fn step<E, C>(
+        &mut self,
+        method: Method,
+        params: &[VehicleParams<T>],
+        states: &mut [VehicleState<T>],
+        t: T,
+        dt: T,
+        mut inputs: C,
+    ) -> Result<(), StepError<E>>
+    where
+        C: FnMut(T, &[VehicleState<T>], &mut [Inputs<T>]) -> Result<(), E>,
+    {
+        let force = &mut self.force;
+        let mut some = |t: T, i: usize, s: &VehicleState<T>| Some(force(t, i, s));
+        let laws = Laws {
+            control: &mut inputs,
+            force: &mut some,
+            parallel: false,
+        };
+        self.stepper.advance(method, params, states, (t, dt), laws)
     }
 }
