@@ -180,6 +180,7 @@ impl<T: RealField + Copy> VirtualLeader<T> {
     /// assert_eq!(b1d_dot, Vector3::zeros()); // no rotation rate
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
+    #[inline(always)]
     pub fn heading(&self) -> [Vector3<T>; 3] {
         let w = self.angular_velocity;
         let wd = self.angular_acceleration;
@@ -446,7 +447,7 @@ impl<'a, T: RealField + Copy> ParentView<'a, T> for Published<'a, T> {
 /// assert_eq!(from_slice, from_iter);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[inline]
+#[inline(always)]
 pub fn virtual_leader_from<'a, T, P, I>(
     params: &VehicleParams<T>,
     parents: I,
@@ -523,7 +524,7 @@ fn zero_leader<T: RealField + Copy>(r: Rotation3<T>) -> VirtualLeader<T> {
 
 /// The single-parent case of [`virtual_leader_from`] (the loop of [`several_parents`]
 /// with one pass and no geodesic step).
-#[inline]
+#[inline(always)]
 fn single_parent<'a, T, P>(
     params: &VehicleParams<T>,
     p: &P,
@@ -551,6 +552,7 @@ where
 }
 
 /// Two or more parents: the sums (30)–(33) and the geodesic iteration (27).
+#[inline(always)]
 fn several_parents<'a, T, P, I>(
     params: &VehicleParams<T>,
     parents: I,
