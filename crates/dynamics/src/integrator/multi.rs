@@ -196,6 +196,7 @@ impl<T: RealField + Copy> MultiStepper<T> {
             check_state(s).map_err(|what| DynamicsError::VehicleNonFinite { vehicle, what })?;
         }
         let tab = method.tableau();
+        #[cfg(feature = "parallel")]
         let parallel = laws.parallel;
         let job = StageJob {
             tab,
