@@ -101,7 +101,7 @@ pub fn virtual_leader<T: RealField + Copy>(
 /// assert_eq!(from_slice, from_iter);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[inline]
+#[inline(always)]
 pub fn virtual_leader_from<'a, T, P, I>(
     params: &VehicleParams<T>,
     parents: I,
@@ -178,7 +178,7 @@ fn zero_leader<T: RealField + Copy>(r: Rotation3<T>) -> VirtualLeader<T> {
 
 /// The single-parent case of [`virtual_leader_from`] (the loop of [`several_parents`]
 /// with one pass and no geodesic step).
-#[inline]
+#[inline(always)]
 pub(super) fn single_parent<'a, T, P>(
     params: &VehicleParams<T>,
     p: &P,
@@ -206,6 +206,7 @@ where
 }
 
 /// Two or more parents: the sums (30)–(33) and the geodesic iteration (27).
+#[inline(always)]
 pub(super) fn several_parents<'a, T, P, I>(
     params: &VehicleParams<T>,
     parents: I,

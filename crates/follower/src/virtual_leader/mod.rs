@@ -187,6 +187,7 @@ impl<T: RealField + Copy> VirtualLeader<T> {
     /// assert_eq!(b1d_dot, Vector3::zeros()); // no rotation rate
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
+    #[inline(always)]
     pub fn heading(&self) -> [Vector3<T>; 3] {
         let w = self.angular_velocity;
         let wd = self.angular_acceleration;
