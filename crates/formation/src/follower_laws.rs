@@ -80,17 +80,7 @@ impl<T: RealField + Copy> Formation<T, AnyLaw<T>> {
         let law = self.follower_law(follower)?;
         let (agent, rec) = self.follower_agent(follower)?;
         let rec = current(rec, self.agents.cur);
-        let reference = match (rec.held, agent.cold.held) {
-            (true, Some(held)) => held,
-            _ => rec.vl.reference(&agent.sent.offset),
-        };
-        let reference = crate::compensation::compensated(
-            &self.agents.shared.compensation,
-            &self.agents.shared.params,
-            &agent.cold.integral.z,
-            &rec.measured,
-            reference,
-        );
+        let reference = agent.recorded_reference(rec, &self.agents.shared);
         Some(
             law.evaluate_with(&rec.measured, &reference, rec.heading)
                 .map_err(|e| FormationError::control(follower, e)),

@@ -12,7 +12,7 @@ use crate::agent::{Agent, Edges, Shared};
 use crate::error::FormationError;
 use crate::faults::NoiseSample;
 use crate::parents::{LiveEdges, Parents, read_virtual_leader};
-use crate::records::{Records, current};
+use crate::records::{Record, Records, current};
 use crate::virtual_leader::ParentTerms;
 
 /// What all followers of one evaluation share: the fleet's settings and law, and the
@@ -276,19 +276,29 @@ impl<T: RealField + Copy> Agent<T> {
         cur: usize,
     ) -> Result<ControlOutput<T>, FormationError> {
         let rec = current(rec, cur);
+        let reference = self.recorded_reference(rec, sh);
+        sh.law_of(self.node)
+            .evaluate_with(&rec.measured, &reference, rec.heading)
+            .map_err(|e| FormationError::control(self.node, e))
+    }
+
+    /// The reference of the recorded evaluation `rec`: the hold of an orphan, else the
+    /// recorded virtual leader's (32), with the follower's compensation applied, as it ran.
+    pub(crate) fn recorded_reference<L>(
+        &self,
+        rec: &Record<T>,
+        sh: &Shared<T, L>,
+    ) -> TrackingReference<T> {
         let reference = match (rec.held, self.cold.held) {
             (true, Some(held)) => held,
             _ => rec.vl.reference(&self.sent.offset),
         };
-        let reference = crate::compensation::compensated(
+        crate::compensation::compensated(
             &sh.compensation,
             &sh.params,
             &self.cold.integral.z,
             &rec.measured,
             reference,
-        );
-        sh.law_of(self.node)
-            .evaluate_with(&rec.measured, &reference, rec.heading)
-            .map_err(|e| FormationError::control(self.node, e))
+        )
     }
 }

@@ -1,5 +1,5 @@
 //! The thrust bound at every depth with the inherited-thrust floor: on random layered
-//! DAGs (depth 2–6, width 2–3, random λ, initial errors up to 40 m and 90°) every
+//! DAGs (depth 2–6, width 2–3, random λ, initial errors up to 40 m and 60°) every
 //! follower's certified margin is positive, and the observed reference thrust never falls
 //! below the certified one at any step.
 
@@ -44,12 +44,16 @@ proptest! {
         let offsets: Vec<Vector3<f64>> = (0..n)
             .map(|k| Vector3::new((k % width) as f64 * 8.0, (k / width) as f64 * 8.0, -10.0))
             .collect();
-        // Position errors in a box of half-side 40/√3 m (≤ 40 m), attitudes within 90°.
+        // Position errors in a box of half-side 40/√3 m (≤ 40 m), attitudes within 60° of
+        // the leader's. Within 90° two parents could be 180° apart and a follower start
+        // outside Lemma 4's domain D (refused by `Formation::new`); within 60° the virtual
+        // leader (a geodesic mean inside that convex ball) is within 120° of its follower,
+        // and σ tilts `b3c` by at most asin((k1 + k2)/‖a_ff‖) ≈ 53°: 173° < 180°.
         let states = offsets
             .iter()
             .zip(&errors)
             .map(|(d, (dp, axis))| {
-                let angle = axis.norm().min(1.0) * std::f64::consts::FRAC_PI_2;
+                let angle = axis.norm().min(1.0) * std::f64::consts::FRAC_PI_3;
                 let rot = exp(&(axis.normalize() * angle));
                 VehicleState::at_rest(d + dp * (40.0 / 3f64.sqrt()), rot)
             })
