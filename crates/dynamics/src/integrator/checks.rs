@@ -7,6 +7,10 @@ use vtol_so3::{all_finite, to_f64};
 use crate::error::DynamicsError;
 use crate::model::{Inputs, VehicleState};
 
+#[cfg(feature = "alloc")]
+use super::{STATE_AFTER_STEP, Weights, combine};
+use super::{Tangent, theta_fits, theta_of};
+
 /// `Err` with the first non-finite field of `state`. The common all-finite case is one
 /// branch-free test ([`VehicleState::is_finite`]), inlined; the field is searched only on
 /// failure.
@@ -95,4 +99,62 @@ pub(crate) fn check_t<T: RealField + Copy>(t: T) -> Result<(), DynamicsError> {
     } else {
         Err(DynamicsError::InvalidTime { t: to_f64(t) })
     }
+}
+
+/// [`DynamicsError::StepTooLarge`] for `vehicle` with `‖Θ‖² = theta_sq`.
+#[cold]
+#[inline(never)]
+pub(super) fn step_too_large<T: RealField + Copy>(
+    vehicle: usize,
+    theta_sq: T,
+    dt: T,
+) -> DynamicsError {
+    DynamicsError::StepTooLarge {
+        vehicle,
+        angle_rad: to_f64(theta_sq.sqrt()),
+        dt: to_f64(dt),
+    }
+}
+
+/// The first vehicle whose stage-`s` `Θ` (kept in `ks[i][s]` by [`stage_state`](super::stage_state)) does not
+/// fit: the lowest index, whichever path built the stage states.
+#[cold]
+#[inline(never)]
+pub(super) fn stage_too_large<T: RealField + Copy, const W: usize>(
+    ks: &[[Tangent<T>; W]],
+    s: usize,
+    dt: T,
+) -> Result<(), DynamicsError> {
+    for (vehicle, ki) in ks.iter().enumerate() {
+        let theta_sq = theta_of(&ki[s]).norm_squared();
+        if !theta_fits(theta_sq) {
+            return Err(step_too_large(vehicle, theta_sq, dt));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(feature = "alloc")]
+/// The error of the first vehicle whose end state ([`finish`](super::finish)) is not acceptable, in
+/// vehicle order, `Θ` checked before finiteness: the same error for the sequential and
+/// the parallel path. `next[i]` holds vehicle `i`'s end state.
+#[cold]
+#[inline(never)]
+pub(super) fn first_bad_end<T: RealField + Copy, const W: usize>(
+    hb: &Weights<T, W>,
+    next: &[VehicleState<T>],
+    ks: &[[Tangent<T>; W]],
+    dt: T,
+) -> Result<(), DynamicsError> {
+    for (vehicle, (x, ki)) in next.iter().zip(ks).enumerate() {
+        let theta_sq = theta_of(&combine(hb, ki)).norm_squared();
+        if !theta_fits(theta_sq) {
+            return Err(step_too_large(vehicle, theta_sq, dt));
+        }
+        check_state(x).map_err(|_| DynamicsError::VehicleNonFinite {
+            vehicle,
+            what: STATE_AFTER_STEP,
+        })?;
+    }
+    Ok(())
 }

@@ -31,13 +31,16 @@ mod tableau;
 use core::convert::Infallible;
 
 use nalgebra::{RealField, Rotation3, SVector, Vector3};
-use vtol_so3::{all_finite, exp_small, right_jacobian_inv_mul_small, to_f64};
+use vtol_so3::{all_finite, exp_small, right_jacobian_inv_mul_small};
 
 use crate::error::{DynamicsError, StepError};
 use crate::model::{Inputs, VehicleParams, VehicleState, rhs, rhs_with_force};
 
 pub use adaptive::{AdaptiveSolution, AdaptiveStep, AdaptiveStepper};
+#[cfg(feature = "alloc")]
+use checks::first_bad_end;
 pub(crate) use checks::{check_attitude, check_dt, check_inputs, check_state, check_t};
+use checks::{stage_too_large, step_too_large};
 #[cfg(feature = "alloc")]
 pub use multi::{MultiStepper, WithForce};
 use tableau::Tableau;
@@ -123,17 +126,6 @@ fn k<T: RealField + Copy>(x: f64) -> T {
 #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN must pass: one comparison, no `is_nan`
 fn theta_fits<T: RealField + Copy>(theta_sq: T) -> bool {
     !(theta_sq >= T::pi() * T::pi())
-}
-
-/// [`DynamicsError::StepTooLarge`] for `vehicle` with `‖Θ‖² = theta_sq`.
-#[cold]
-#[inline(never)]
-fn step_too_large<T: RealField + Copy>(vehicle: usize, theta_sq: T, dt: T) -> DynamicsError {
-    DynamicsError::StepTooLarge {
-        vehicle,
-        angle_rad: to_f64(theta_sq.sqrt()),
-        dt: to_f64(dt),
-    }
 }
 
 /// The `Θ` block of local coordinates `z`.
@@ -260,24 +252,6 @@ fn stage_state<T: RealField + Copy, const W: usize>(
     (apply(x0, &z), theta_fits(theta_of(&z).norm_squared()))
 }
 
-/// The first vehicle whose stage-`s` `Θ` (kept in `ks[i][s]` by [`stage_state`]) does not
-/// fit: the lowest index, whichever path built the stage states.
-#[cold]
-#[inline(never)]
-fn stage_too_large<T: RealField + Copy, const W: usize>(
-    ks: &[[Tangent<T>; W]],
-    s: usize,
-    dt: T,
-) -> Result<(), DynamicsError> {
-    for (vehicle, ki) in ks.iter().enumerate() {
-        let theta_sq = theta_of(&ki[s]).norm_squared();
-        if !theta_fits(theta_sq) {
-            return Err(step_too_large(vehicle, theta_sq, dt));
-        }
-    }
-    Ok(())
-}
-
 #[cfg(feature = "alloc")]
 /// Writes the end state of one vehicle, `start · exp(Θ)` with the `b`-weighted increment,
 /// into `out`; returns whether it is acceptable: its `Θ` [fits](theta_fits) and it is
@@ -292,31 +266,6 @@ fn finish<T: RealField + Copy, const W: usize>(
     let z = combine(hb, ki);
     *out = apply(x0, &z);
     theta_fits(theta_of(&z).norm_squared()) & out.is_finite()
-}
-
-#[cfg(feature = "alloc")]
-/// The error of the first vehicle whose end state ([`finish`]) is not acceptable, in
-/// vehicle order, `Θ` checked before finiteness: the same error for the sequential and
-/// the parallel path. `next[i]` holds vehicle `i`'s end state.
-#[cold]
-#[inline(never)]
-fn first_bad_end<T: RealField + Copy, const W: usize>(
-    hb: &Weights<T, W>,
-    next: &[VehicleState<T>],
-    ks: &[[Tangent<T>; W]],
-    dt: T,
-) -> Result<(), DynamicsError> {
-    for (vehicle, (x, ki)) in next.iter().zip(ks).enumerate() {
-        let theta_sq = theta_of(&combine(hb, ki)).norm_squared();
-        if !theta_fits(theta_sq) {
-            return Err(step_too_large(vehicle, theta_sq, dt));
-        }
-        check_state(x).map_err(|_| DynamicsError::VehicleNonFinite {
-            vehicle,
-            what: STATE_AFTER_STEP,
-        })?;
-    }
-    Ok(())
 }
 
 /// `Θ` of stage `s` as kept by [`stage_state`]; `None` at stage 0 (`Θ = 0`).
