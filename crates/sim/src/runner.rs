@@ -285,6 +285,7 @@ where
             [nominal_thrust; 2]
         },
         thrust_band_n: band,
+        follower_bands_n: &bands,
         wall_time_s: wall,
     };
     let mut summary = summarise(&log, &ctx, &extrema);

@@ -79,6 +79,12 @@ pub struct FollowerSummary {
     /// `a_ff` the follower's (floored, if so configured) inherited feed-forward (33).
     #[serde(default)]
     pub observed_thrust_margin_n: Option<f64>,
+    /// `m(k1 + k2)` of the gains this follower flies, N: the band of (21)–(22) that its
+    /// margins above are measured against. It is the run's `thrust_band_n` unless
+    /// `simulation.level_gains` gives the follower its level's gains. `None` in summaries
+    /// written before the field existed.
+    #[serde(default)]
+    pub thrust_band_n: Option<f64>,
 }
 
 fn is_zero(x: &u64) -> bool {
@@ -167,7 +173,8 @@ pub struct Summary {
     /// `f_d` of each step is what the bounds (21)–(22) and the margins use. Both equal
     /// `leader_thrust_n` for an `inputs` leader.
     pub leader_thrust_range_n: [f64; 2],
-    /// `m(k1 + k2)`, N.
+    /// `m(k1 + k2)` of the scenario's `[gains]`, N. Followers flying their level's gains
+    /// (`simulation.level_gains`) have their own band: `followers[i].thrust_band_n`.
     pub thrust_band_n: f64,
     /// Wall-clock time of the simulation (not of writing outputs), s.
     pub wall_time_s: f64,
@@ -273,8 +280,11 @@ pub(crate) struct SummaryContext<'a> {
     pub leader_thrust_n: f64,
     /// `[min, max]` of the leader's thrust over the steps, N.
     pub leader_thrust_range_n: [f64; 2],
-    /// `m(k1 + k2)`, N.
+    /// `m(k1 + k2)` of `[gains]`, N.
     pub thrust_band_n: f64,
+    /// Each follower's own `m(k1 + k2)`, N, `follower_bands_n[i − 1]` (empty: every
+    /// follower flies `[gains]`).
+    pub follower_bands_n: &'a [f64],
     /// Wall time, s.
     pub wall_time_s: f64,
 }
@@ -325,6 +335,12 @@ pub(crate) fn summarise(log: &Log, ctx: &SummaryContext<'_>, extrema: &[StepExtr
                 rms_attitude_error_second_half_deg: m.rms_attitude_error_second_half_deg,
                 certified_thrust_margin_n: None,
                 observed_thrust_margin_n: Some(x.min_reference_margin).filter(|m| m.is_finite()),
+                thrust_band_n: Some(
+                    ctx.follower_bands_n
+                        .get(i - 1)
+                        .copied()
+                        .unwrap_or(ctx.thrust_band_n),
+                ),
             }
         })
         .collect();
@@ -419,6 +435,7 @@ pub(crate) fn first_non_finite(
                 f.last_thrust_bound_violation_s.unwrap_or(0.0),
             ),
             ("orphaned_at_s", f.orphaned_at_s.unwrap_or(0.0)),
+            ("thrust_band_n", f.thrust_band_n.unwrap_or(0.0)),
         ];
         if let Some((q, x)) = figures.into_iter().find(|(_, x)| !x.is_finite()) {
             return Some((vehicle(f.id), q.to_string(), x, None));
@@ -462,6 +479,7 @@ mod tests {
             leader_thrust_n: 43.3,
             leader_thrust_range_n: [43.3, 43.3],
             thrust_band_n: 34.72,
+            follower_bands_n: &[],
             wall_time_s: 0.0,
         }
     }

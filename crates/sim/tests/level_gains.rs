@@ -127,6 +127,17 @@ fn certified_run_with_floor_keeps_the_margin() {
     let widest = 4.34 * s.largest_gain_sum().unwrap();
     assert!((floor.lower - (widest + 0.25 * (43.0 - widest))).abs() < 1e-12);
     let run = vtol_sim::run(&s).unwrap_or_else(|e| panic!("{e}"));
+    let levels = s.level_gains().unwrap().unwrap();
+    // The run's band is the shared gains' (the paper's k1 + k2 = 8), each follower's its
+    // level's: followers 1, 2 on level 1, follower 3 on level 2 (graph 1, 2 ← 0; 3 ← 1, 2).
+    assert!((run.summary.thrust_band_n - 4.34 * 8.0).abs() < 1e-9);
+    for (f, level) in run.summary.followers.iter().zip([1, 1, 2]) {
+        let g = levels[level];
+        let band = f.thrust_band_n.unwrap();
+        // One product of the same f64s: round-off of a number of O(10) N.
+        assert!((band - 4.34 * (g.k1 + g.k2)).abs() < 1e-12, "{band}");
+        assert!(band < run.summary.thrust_band_n, "{band}");
+    }
     for f in &run.summary.followers {
         let c = f.certified_thrust_margin_n.unwrap();
         let o = f.observed_thrust_margin_n.unwrap();

@@ -150,11 +150,19 @@ fn summary_reports_certified_and_observed_margins() {
             "follower {}: observed {o} < certified {c}",
             f.id
         );
+        // Shared gains: every follower's band is the paper's m(k1 + k2) = 4.34 · 8 N.
+        let band = f.thrust_band_n.unwrap_or_else(|| panic!("{f:?}"));
+        assert!(
+            (band - 34.72).abs() < 1e-9,
+            "follower {}: band {band}",
+            f.id
+        );
     }
     let json = serde_json::to_string(&run.summary).unwrap();
     assert!(
         json.contains("\"certified_thrust_margin_n\"")
             && json.contains("\"observed_thrust_margin_n\"")
+            && json.matches("\"thrust_band_n\"").count() == 1 + run.summary.followers.len()
     );
 
     let off = Scenario::from_toml_str(&short(PAPER_FORMATION)).unwrap();
