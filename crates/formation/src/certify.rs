@@ -330,6 +330,25 @@ pub fn certify(
 /// Bisection steps of [`design_level_gains`]: the scale is found to `2⁻⁴⁸` of the base.
 const BISECTION_STEPS: usize = 48;
 
+/// The largest `t` in `[lo, hi]` with `feasible(t)`, to [`BISECTION_STEPS`] halvings, for
+/// `feasible` true at `lo` and monotone (true below some threshold, false above); `lo`
+/// itself when no tried point is feasible.
+fn largest_feasible<E>(
+    mut lo: f64,
+    mut hi: f64,
+    mut feasible: impl FnMut(f64) -> Result<bool, E>,
+) -> Result<f64, E> {
+    for _ in 0..BISECTION_STEPS {
+        let t = 0.5 * (lo + hi);
+        if feasible(t)? {
+            lo = t;
+        } else {
+            hi = t;
+        }
+    }
+    Ok(lo)
+}
+
 /// True when every follower of `cert` keeps at least `keep` of a positive guaranteed
 /// thrust.
 fn keeps(cert: &Certificate, keep: f64) -> bool {
@@ -387,30 +406,16 @@ pub fn design_level_gains(
                 "the attitude-error losses alone exhaust the leader's thrust: no positive gains certify every follower",
             ));
         }
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..BISECTION_STEPS {
-            let t = 0.5 * (lo + hi);
+        let common = largest_feasible(0.0, 1.0, |t| {
             scales.fill(t);
-            if feasible(&scales, &mut cfg)? {
-                lo = t;
-            } else {
-                hi = t;
-            }
-        }
-        let common = lo;
+            feasible(&scales, &mut cfg)
+        })?;
         scales.fill(common);
         for level in (1..levels).rev() {
-            let (mut lo, mut hi) = (common, 1.0);
-            for _ in 0..BISECTION_STEPS {
-                let t = 0.5 * (lo + hi);
+            scales[level] = largest_feasible(common, 1.0, |t| {
                 scales[level] = t;
-                if feasible(&scales, &mut cfg)? {
-                    lo = t;
-                } else {
-                    hi = t;
-                }
-            }
-            scales[level] = lo;
+                feasible(&scales, &mut cfg)
+            })?;
         }
         if common <= 0.0 || !feasible(&scales, &mut cfg)? {
             return Err(bad(

@@ -14,11 +14,13 @@ use vtol_formation::certify::{
     CertifyConfig, chord, design_level_gains, follower_gains, propagate, published_deviation,
     thrust_axis_error,
 };
-use vtol_formation::weights::LambdaOverride;
 use vtol_formation::{
-    Formation, Graph, LambdaConfig, certify, flying_leader, gamma_weights, lambda_weights, layered,
+    Formation, LambdaConfig, certify, flying_leader, gamma_weights, lambda_weights, layered,
 };
 use vtol_so3::exp;
+
+mod common;
+use common::{grid_offsets, random_lambda};
 
 const M: f64 = 4.34;
 static SIMULATED: AtomicUsize = AtomicUsize::new(0);
@@ -48,26 +50,6 @@ fn turned(u: &Vector3<f64>, angle: f64, az: f64) -> Vector3<f64> {
     let a = u.cross(&helper).normalize();
     let b = u.cross(&a);
     u * angle.cos() + (a * az.cos() + b * az.sin()) * angle.sin()
-}
-
-/// λ of every non-first edge of `graph`, cycling through `lambdas`.
-fn random_lambda(graph: &Graph, lambdas: &[f64]) -> LambdaConfig {
-    let mut overrides = Vec::new();
-    let mut k = 0;
-    for i in 1..=graph.followers() {
-        for &j in graph.parents(i).iter().skip(1) {
-            overrides.push(LambdaOverride {
-                child: i,
-                parent: j,
-                lambda: lambdas[k % lambdas.len()],
-            });
-            k += 1;
-        }
-    }
-    LambdaConfig {
-        overrides,
-        ..LambdaConfig::default()
-    }
 }
 
 proptest! {
@@ -208,9 +190,7 @@ proptest! {
         cfg.gain_sum = levels.iter().map(|g| g.k1 + g.k2).collect();
         let cert = certify(&graph, &gamma, &cfg).unwrap();
         prop_assert!(cert.certified());
-        let offsets: Vec<Vector3<f64>> = (0..n)
-            .map(|k| Vector3::new((k % width) as f64 * 8.0, (k / width) as f64 * 8.0, -10.0))
-            .collect();
+        let offsets = grid_offsets(n, width);
         let states = offsets
             .iter()
             .zip(&errors)

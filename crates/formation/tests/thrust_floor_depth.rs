@@ -7,12 +7,13 @@ use nalgebra::Vector3;
 use proptest::prelude::*;
 use vtol_dynamics::VehicleState;
 use vtol_formation::certify::CertifyConfig;
-use vtol_formation::weights::LambdaOverride;
 use vtol_formation::{
-    Formation, LambdaConfig, ThrustFloor, certify, flying_leader, gamma_weights, lambda_weights,
-    layered,
+    Formation, ThrustFloor, certify, flying_leader, gamma_weights, lambda_weights, layered,
 };
 use vtol_so3::exp;
+
+mod common;
+use common::{grid_offsets, random_lambda};
 
 fn unit_box() -> impl Strategy<Value = Vector3<f64>> {
     (-1.0..1.0, -1.0..1.0, -1.0..1.0).prop_map(|(x, y, z)| Vector3::new(x, y, z))
@@ -32,18 +33,8 @@ proptest! {
         let n = depth * width;
         let graph = layered(n, width, 3, seed).unwrap();
         prop_assert_eq!(graph.level_count() - 1, depth);
-        let mut overrides = Vec::new();
-        let mut k = 0;
-        for i in 1..=n {
-            for &j in graph.parents(i).iter().skip(1) {
-                overrides.push(LambdaOverride { child: i, parent: j, lambda: lambdas[k % 64] });
-                k += 1;
-            }
-        }
-        let lambda = LambdaConfig { overrides, ..LambdaConfig::default() };
-        let offsets: Vec<Vector3<f64>> = (0..n)
-            .map(|k| Vector3::new((k % width) as f64 * 8.0, (k / width) as f64 * 8.0, -10.0))
-            .collect();
+        let lambda = random_lambda(&graph, &lambdas);
+        let offsets = grid_offsets(n, width);
         // Position errors in a box of half-side 40/√3 m (≤ 40 m), attitudes within 60° of
         // the leader's. Within 90° two parents could be 180° apart and a follower start
         // outside Lemma 4's domain D (refused by `Formation::new`); within 60° the virtual

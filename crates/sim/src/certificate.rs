@@ -14,7 +14,7 @@
 
 use vtol_control::Gains;
 use vtol_formation::certify::{CertifyConfig, attitude_bound_from_lyapunov};
-use vtol_formation::{Certificate, certify, gamma_weights, lambda_weights};
+use vtol_formation::{Certificate, certify};
 
 use crate::error::ScenarioError;
 use crate::row_diagnostics::RecordedDiagnostics;
@@ -113,11 +113,7 @@ pub fn report<F: RecordedDiagnostics>(
     s: &Scenario,
     formation: &F,
 ) -> Result<CertificateReport, ScenarioError> {
-    let (graph, lambda) = s.graph()?;
-    let gamma = gamma_weights(
-        &lambda_weights(&graph, &lambda)
-            .map_err(|e| ScenarioError::invalid("graph", &e.to_string()))?,
-    );
+    let (graph, gamma) = s.gamma()?;
     let mut v_r0 = 0.0_f64;
     for i in 1..=graph.followers() {
         if let Some(d) = formation.row_diagnostics(i) {
@@ -138,6 +134,8 @@ pub fn report<F: RecordedDiagnostics>(
             CertifyConfig {
                 mass: s.vehicle.mass_kg,
                 leader_thrust: (f0, f0),
+                // `certify` takes θ_E in [0, π); Lemma 4 gives π when nothing bounds the
+                // error. At 3.1 rad c_E = 2 sin(θ_E/2) is within 1e-3 of its supremum 2.
                 attitude_error: lemma4.min(3.1),
                 gain_sum: vec![g.k1 + g.k2; 2],
             }

@@ -5,6 +5,7 @@
 //! type and numbers).
 
 use vtol_control::{AnyLaw, AnyOutput, Controller, LeeController};
+use vtol_dynamics::VehicleState;
 use vtol_formation::{Formation, FormationError};
 
 use crate::error::ScenarioError;
@@ -12,20 +13,24 @@ use crate::scenario::Scenario;
 use crate::scenario::law::LawName;
 use crate::setup::{
     DOMAIN_MARGIN, build_error, check_first_step, config_with, first_step_error, follower_states,
+    heading_mode,
 };
 
 /// The laws of the scenario's followers, in order (the paper's with the follower's own
-/// gains, `Scenario::follower_gains`, checked against Theorem 1 by `Controller::new`,
-/// errors mapped to the `gains` fields as for [`crate::setup::build`]).
+/// gains, `Scenario::follower_gains`, checked against Theorem 1 by `Controller::new`, and
+/// the scenario's heading, `simulation.heading`, as in [`crate::setup::build`]; errors
+/// mapped to the `gains` fields as there).
 pub fn follower_laws(s: &Scenario) -> Result<Vec<AnyLaw<f64>>, ScenarioError> {
     let params = s.vehicle.params()?;
     let f_min = s.gains.f_min_n;
+    let mode = heading_mode(s)?;
     let (lee_gains, feedback) = s.lee_gains()?;
     s.follower_laws()
         .into_iter()
         .zip(s.follower_gains()?)
         .map(|(name, gains)| match name {
             LawName::Peng2018 => Controller::new(params, gains, f_min)
+                .and_then(|c| c.with_heading(mode))
                 .map(AnyLaw::Peng)
                 .map_err(|e| build_error(FormationError::Controller(e))),
             LawName::Lee2010 => LeeController::new(params, lee_gains)
@@ -39,7 +44,15 @@ pub fn follower_laws(s: &Scenario) -> Result<Vec<AnyLaw<f64>>, ScenarioError> {
 /// paper's followers' initial attitude errors against Lemma 4's `D` and every agent's first
 /// rotation (as [`crate::setup::build`]).
 pub fn build(s: &Scenario) -> Result<Formation<f64, AnyLaw<f64>>, ScenarioError> {
-    let config = config_with(s, follower_states(s)?)?;
+    build_with(s, follower_states(s)?)
+}
+
+/// As [`build`], with the followers starting from `followers` (a sweep's drawn states).
+pub fn build_with(
+    s: &Scenario,
+    followers: Vec<VehicleState<f64>>,
+) -> Result<Formation<f64, AnyLaw<f64>>, ScenarioError> {
+    let config = config_with(s, followers)?;
     let formation =
         Formation::with_follower_laws(config, follower_laws(s)?, None).map_err(build_error)?;
     check_domain(&formation)?;

@@ -135,3 +135,35 @@ fn a_per_follower_law_changes_what_it_should() {
     assert_eq!(of(&job.run, 2), of(&mixed, 2));
     vtol_sim::law_setup::check_runnable(&job.scenario).unwrap();
 }
+
+/// The paper's followers in a formation with a Lee follower fly the scenario's
+/// `simulation.heading`, as in an all-paper formation: the hybrid heading (the scenario
+/// files' default) unless `heading = "blend"` is given.
+#[test]
+fn a_mixed_formation_keeps_the_scenario_heading() {
+    use vtol_control::{AnyLaw, HeadingMode};
+    let heading_of = |extra: &str| -> Vec<bool> {
+        let text = PAPER
+            .replace("duration_s = 60.0", "duration_s = 1.0")
+            .replace("id = 2\n", "id = 2\ncontroller = \"lee2010\"\n")
+            .replacen(
+                "kinematics = \"paper\"",
+                &format!("kinematics = \"paper\"\n{extra}"),
+                1,
+            );
+        let s = Scenario::from_toml_str(&text).unwrap();
+        let f = vtol_sim::law_setup::build(&s).unwrap();
+        [1, 3]
+            .into_iter()
+            .map(|i| match f.follower_law(i) {
+                Some(AnyLaw::Peng(c)) => matches!(c.heading_mode(), HeadingMode::Hybrid(_)),
+                other => panic!("follower {i} flies the paper's law, got {other:?}"),
+            })
+            .collect()
+    };
+    assert_eq!(heading_of(""), [true, true]);
+    assert_eq!(heading_of("heading = \"blend\""), [false, false]);
+    // The all-paper formation of the same file, for comparison.
+    let paper = vtol_sim::setup::build(&scenario("", "", "", 1.0).unwrap()).unwrap();
+    assert!(matches!(paper.law().heading_mode(), HeadingMode::Hybrid(_)));
+}

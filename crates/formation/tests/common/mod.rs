@@ -1,7 +1,9 @@
 //! Fixtures shared by the formation's integration tests.
 #![allow(dead_code)] // each test binary uses a subset
 
-use vtol_formation::{Edge, Formation, Graph};
+use nalgebra::Vector3;
+use vtol_formation::weights::LambdaOverride;
+use vtol_formation::{Edge, Formation, Graph, LambdaConfig};
 
 /// Every state entry of every vehicle as bits, for bit-for-bit comparisons.
 pub fn bits(f: &Formation<f64>) -> Vec<u64> {
@@ -34,4 +36,32 @@ pub fn reversed(g: &Graph) -> Graph {
         })
         .collect();
     Graph::new(n, &edges).unwrap_or_else(|e| panic!("a flipped DAG is a DAG: {e}"))
+}
+
+/// λ of every non-first edge of `graph`, cycling through `lambdas` (random layered DAGs).
+pub fn random_lambda(graph: &Graph, lambdas: &[f64]) -> LambdaConfig {
+    let mut overrides = Vec::new();
+    let mut k = 0;
+    for i in 1..=graph.followers() {
+        for &j in graph.parents(i).iter().skip(1) {
+            overrides.push(LambdaOverride {
+                child: i,
+                parent: j,
+                lambda: lambdas[k % lambdas.len()],
+            });
+            k += 1;
+        }
+    }
+    LambdaConfig {
+        overrides,
+        ..LambdaConfig::default()
+    }
+}
+
+/// Offsets `d_i0` of `n` followers on a grid of `width` columns, 8 m apart, 10 m above
+/// the leader (z down).
+pub fn grid_offsets(n: usize, width: usize) -> Vec<Vector3<f64>> {
+    (0..n)
+        .map(|k| Vector3::new((k % width) as f64 * 8.0, (k / width) as f64 * 8.0, -10.0))
+        .collect()
 }

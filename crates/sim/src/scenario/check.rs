@@ -4,7 +4,7 @@
 //! is the controller's (`vtol_control::Controller::new`) and Lemma 4's domain needs the
 //! formation: both are checked when it is built ([`crate::setup::build`]).
 
-use vtol_formation::{Graph, GraphError, LambdaConfig, lambda_weights};
+use vtol_formation::{EdgeWeights, Graph, GraphError, LambdaConfig, gamma_weights, lambda_weights};
 
 use super::{ControlMode, Inertia, LeaderInputsSpec, Scenario, whole_multiple};
 use crate::error::ScenarioError;
@@ -210,6 +210,14 @@ impl Scenario {
         lambda_weights(&graph, &config)
             .map_err(|err| ScenarioError::invalid("graph.edges", &err.to_string()))?;
         Ok((graph, config))
+    }
+
+    /// The validated [`Graph`] and its weights `γ_ij` (30), from the λ of [`Scenario::graph`].
+    pub fn gamma(&self) -> Result<(Graph, EdgeWeights), ScenarioError> {
+        let (graph, lambda) = self.graph()?;
+        let lambda = lambda_weights(&graph, &lambda)
+            .map_err(|err| ScenarioError::invalid("graph.edges", &err.to_string()))?;
+        Ok((graph, gamma_weights(&lambda)))
     }
 
     fn validate_simulation(&self) -> Result<(), ScenarioError> {

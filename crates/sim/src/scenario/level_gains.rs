@@ -39,7 +39,6 @@
 use serde::{Deserialize, Serialize};
 use vtol_control::Gains;
 use vtol_formation::certify::{CertifyConfig, CertifyError, design_level_gains, follower_gains};
-use vtol_formation::{gamma_weights, lambda_weights};
 
 use super::Scenario;
 use super::law::LawName;
@@ -202,11 +201,7 @@ impl Scenario {
         let Some((config, keep)) = self.level_certify_config()? else {
             return Ok(None);
         };
-        let (graph, lambda) = self.graph()?;
-        let gamma = gamma_weights(
-            &lambda_weights(&graph, &lambda)
-                .map_err(|e| ScenarioError::invalid("graph", &e.to_string()))?,
-        );
+        let (graph, gamma) = self.gamma()?;
         design_level_gains(&graph, &gamma, &config, &self.gains.gains(), keep)
             .map(Some)
             .map_err(|e| design_error(&e))

@@ -65,17 +65,13 @@ pub fn check_runnable(s: &Scenario) -> Result<(), ScenarioError> {
 /// Flies a drawn sample (its scenario `s` and its drawn formation, every follower on the
 /// paper's law) under the scenario's laws: the drawn formation itself when every follower
 /// flies the paper's law, else a formation with one law per follower built from the same
-/// drawn states (the paper's followers checked against Lemma 4's `D` as the drawn
-/// formation was; nothing else differs from the paper's sweep).
+/// drawn states ([`crate::law_setup::build_with`]: the paper's followers checked against
+/// Lemma 4's `D` as the drawn formation was; nothing else differs from the paper's sweep).
 pub fn fly(s: &Scenario, drawn: Formation<f64>) -> Result<Run, String> {
     if !s.uses_lee() {
         return runner::simulate(s, drawn, &mut |_| true).map_err(|e| e.to_string());
     }
     let states = drawn.states().iter().skip(1).copied().collect();
-    let config = crate::setup::config_with(s, states).map_err(|e| e.to_string())?;
-    let laws = crate::law_setup::follower_laws(s).map_err(|e| e.to_string())?;
-    let formation = Formation::with_follower_laws(config, laws, None)
-        .map_err(|e| crate::setup::build_error(e).to_string())?;
-    crate::law_setup::check_domain(&formation).map_err(|e| e.to_string())?;
+    let formation = crate::law_setup::build_with(s, states).map_err(|e| e.to_string())?;
     runner::simulate(s, formation, &mut |_| true).map_err(|e| e.to_string())
 }
